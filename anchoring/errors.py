@@ -50,5 +50,38 @@ class DuplicateSymbolError(StoreWriteError):
         self.symbol = symbol
 
 
+class ConflictError(StoreWriteError):
+    """A commit was based on an anchor revision that another commit has replaced.
+
+    Raised instead of overwriting the newer state (optimistic concurrency): the caller
+    reads the anchor again and retries, or gives up.
+    """
+
+    def __init__(self, symbol: str, expected: int, current: int) -> None:
+        super().__init__(
+            f"anchor {symbol!r} changed meanwhile (revision {current}, expected {expected}): "
+            "read it again and retry"
+        )
+        self.symbol = symbol
+        self.expected = expected
+        self.current = current
+
+
+class PartitionLeaseError(AnchoringError):
+    """Another process holds the lease of a perception partition."""
+
+
+class DuplicateFrameError(AnchoringError):
+    """A frame of a partition that is no newer than one already anchored (a re-sent frame
+    after a take-over, or frames out of order): anchoring it again would count it twice."""
+
+    def __init__(self, partition: str, stamp: float) -> None:
+        super().__init__(
+            f"a frame of partition {partition!r} stamped {stamp} or later is anchored already"
+        )
+        self.partition = partition
+        self.stamp = stamp
+
+
 class DatabaseServerError(AnchoringError):
     """The embedded database server could not be built, started or stopped."""

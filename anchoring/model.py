@@ -29,6 +29,7 @@ from typing import Any, Final
 import numpy as np
 from numpy.typing import NDArray
 
+from anchoring.anchor_state import MatchState, TrackingBelief
 from anchoring.errors import InvalidAnchorError
 
 COLOR_HIST_BINS: Final = (16, 4, 4)
@@ -147,6 +148,10 @@ class Anchor:
 
     Instances are immutable; the store replaces an anchor by a new instance on every
     update, so readers of the working set never see a half-updated anchor.
+
+    ``matching`` and ``tracking`` are anchoring's own state (:mod:`anchoring.anchor_state`:
+    accumulated static attributes, the tracker's belief); ``extra`` is free-form data that
+    users attach (``POST /anchors``), never read by anchoring.
     """
 
     symbol: str
@@ -167,7 +172,12 @@ class Anchor:
     merged: tuple[str, ...] = ()
     hypernyms: tuple[str, ...] = ()
     history: tuple[Observation, ...] = field(default=(), repr=False)
+    matching: MatchState | None = field(default=None, repr=False)
+    tracking: TrackingBelief | None = field(default=None, repr=False)
     extra: Mapping[str, Any] = field(default_factory=dict, repr=False)
+    # The revision of this state in the anchor space: 0 before it is first committed; a
+    # commit of a changed copy expects it unchanged (optimistic concurrency, DESIGN.md).
+    rev: int = 0
 
     def __post_init__(self) -> None:
         if not is_symbol(self.symbol):

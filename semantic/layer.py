@@ -155,6 +155,8 @@ class SemanticLayer:
             self._client = ConceptNetClient(self.config.conceptnet_url)
         self.conceptnet = ConceptNetCache(db, self._client)
         self.store.add_listener(self._on_changes)
+        if self.config.maintain_hypernyms:
+            self.store.add_hook(self._fill_hypernyms)
         self._started = True
         if self.config.preload_wordnet and not self.wordnet.loaded:
             self._spawn(self._preload())
@@ -170,6 +172,8 @@ class SemanticLayer:
         self._started = False
         with contextlib.suppress(ValueError):
             self.store.remove_listener(self._on_changes)
+        with contextlib.suppress(ValueError):
+            self.store.remove_hook(self._fill_hypernyms)
         tasks = [*self._tasks, *([self._worker] if self._worker else [])]
         for task in tasks:
             task.cancel()
@@ -227,6 +231,21 @@ class SemanticLayer:
                 self._pending.add(anchor.synset)
         if self._pending:
             self._kick()
+
+    def _fill_hypernyms(self, anchors: list[Anchor]) -> list[Anchor]:
+        """The commit hook: anchors about to be written get their hypernym paths, so that
+        a new anchor is written once. Synsets not in the ontology yet are left to the
+        background loop (which fetches them and writes the field afterwards)."""
+        out = anchors
+        for i, anchor in enumerate(anchors):
+            if not anchor.synset:
+                continue
+            hypernyms = self.hypernyms_of(anchor.synset)
+            if hypernyms is not None and anchor.hypernyms != hypernyms:
+                if out is anchors:
+                    out = list(anchors)
+                out[i] = anchor.replace(hypernyms=hypernyms)
+        return out
 
     def _kick(self) -> None:
         self._idle.clear()
@@ -323,9 +342,12 @@ class SemanticLayer:
             if len(stale) <= chunk:
                 await self.store.set_hypernyms(synset, hypernyms)
                 return
+            def with_hypernyms(anchor: Anchor) -> Anchor:
+                return anchor.replace(hypernyms=hypernyms)
+
             batch = WriteBatch()
             for anchor in stale[:chunk]:
-                batch.update(anchor.replace(hypernyms=hypernyms))
+                batch.update(with_hypernyms(anchor), rebase=with_hypernyms)
             await self.store.apply(batch)
             await asyncio.sleep(0)  # let requests and perception writes in between
 

@@ -16,6 +16,7 @@ from fastapi.responses import JSONResponse
 from anchoring.errors import (
     AnchoringError,
     AnchorNotFoundError,
+    ConflictError,
     DuplicateSymbolError,
     InvalidAnchorError,
     StoreError,
@@ -28,6 +29,7 @@ log = logging.getLogger(__name__)
 _STATUS: list[tuple[type[Exception], int]] = [
     (AnchorNotFoundError, 404),
     (DuplicateSymbolError, 409),
+    (ConflictError, 409),
     (InvalidAnchorError, 422),
     (InvalidArguments, 422),
     (StoreUnavailableError, 503),

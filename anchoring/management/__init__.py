@@ -15,18 +15,10 @@ from anchoring.management.manager import (
 )
 from anchoring.management.matcher import Assignment, FrameMatcher, Level, MatchConfig
 from anchoring.management.space import AnchorSpace, MemorySpace
-from anchoring.management.state import MATCHING_KEY, MatchState, acquire, reacquire
-from anchoring.management.tracking import (
-    TRACKING_KEY,
-    NullTracker,
-    Tracker,
-    TrackEstimate,
-    TrackFrame,
-)
+from anchoring.management.state import MatchState, acquire, reacquire
+from anchoring.management.tracking import NullTracker, Tracker, TrackEstimate, TrackFrame
 
 __all__ = [
-    "MATCHING_KEY",
-    "TRACKING_KEY",
     "Action",
     "AnchorManager",
     "AnchorSpace",

@@ -31,7 +31,7 @@ acknowledged anchor space; :meth:`rebuild` loads it from an :class:`AnchorIndex`
 from __future__ import annotations
 
 import math
-from collections.abc import Hashable, Iterable, Sequence
+from collections.abc import Hashable, Iterable, Mapping, Sequence
 from enum import IntEnum
 from typing import Final
 
@@ -573,7 +573,7 @@ class MatchIndex:
         radius = self.cell * max(radius_cells, 1)
         self._nearest(Kind.ALL, 0, position, limit, out=out, seen=seen, radius=radius, far=False)
 
-    def classes(self, anchor: Anchor) -> dict[str, float]:
+    def classes(self, anchor: Anchor) -> Mapping[str, float]:
         """The class distribution of ``anchor``."""
         return anchor_classes(anchor)
 

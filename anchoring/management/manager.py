@@ -23,7 +23,7 @@ import contextlib
 import heapq
 import logging
 import time
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from enum import StrEnum
 from typing import Any
@@ -33,13 +33,7 @@ from anchoring.management.index import MatchIndex
 from anchoring.management.matcher import FrameMatcher, MatchConfig
 from anchoring.management.space import AnchorSpace
 from anchoring.management.state import UNKNOWN_CATEGORY, acquire, percept_hypotheses, reacquire
-from anchoring.management.tracking import (
-    TRACKING_KEY,
-    NullTracker,
-    Tracker,
-    TrackEstimate,
-    TrackFrame,
-)
+from anchoring.management.tracking import NullTracker, Tracker, TrackEstimate, TrackFrame
 from anchoring.matching.model import MatchModel, load_default_model
 from anchoring.model import Anchor, AnchorState, Observation, normalize_category
 from anchoring.perception.percept import PerceptAttributes
@@ -154,9 +148,7 @@ class AnchorManager:
     def history_limit(self) -> int:
         if self.config.history_limit is not None:
             return self.config.history_limit
-        cfg = getattr(self.space, "config", None)
-        limit = getattr(cfg, "history_limit", None) or getattr(self.space, "history_limit", 64)
-        return int(limit or 64)
+        return self.space.history_limit
 
     def _rebuild(self) -> None:
         index = self.space.index
@@ -186,18 +178,28 @@ class AnchorManager:
 
     # -- frames ----------------------------------------------------------------------------
 
-    async def process(self, percepts: Sequence[PerceptAttributes], t: float) -> FrameReport:
+    async def process(
+        self, percepts: Sequence[PerceptAttributes], t: float, *, partition: str = ""
+    ) -> FrameReport:
         """Anchor the percepts of one frame perceived at ``t`` (seconds since the epoch).
+
+        A frame of a ``partition`` (room, house, robot) is committed only if it is newer
+        than the partition's last frame, and only while no other process holds the
+        partition's lease.
 
         Raises:
             StoreUnavailableError: the anchor space cannot be written; the frame's changes
                 were not applied (matching state is unchanged, the frame may be retried).
             StoreWriteError: the anchor space refused the write.
+            DuplicateFrameError: the partition has a frame as new as ``t`` already.
+            PartitionLeaseError: another process anchors the partition.
         """
         async with self._lock:
-            return await self._process(list(percepts), t)
+            return await self._process(list(percepts), t, partition)
 
-    async def _process(self, percepts: list[PerceptAttributes], t: float) -> FrameReport:
+    async def _process(
+        self, percepts: list[PerceptAttributes], t: float, partition: str
+    ) -> FrameReport:
         start = time.perf_counter()
         if self.index.source is not self.space.index:  # the store reloaded its working set
             self._rebuild()
@@ -207,32 +209,20 @@ class AnchorManager:
         limit = self.history_limit
         anchors = self.space.index
         observed: dict[str, Anchor] = {}
-        batch = WriteBatch()
+        batch = WriteBatch(partition=partition, frame=t if partition else None)
         outcomes: list[PerceptOutcome | None] = [None] * len(percepts)
         new: list[int] = []
         for a in assignments:
-            if a.symbol is None:
+            old = anchors.get(a.symbol) if a.symbol is not None else None
+            if old is None:
                 new.append(a.percept)
                 continue
-            old = anchors.get(a.symbol)
-            if old is None:  # removed since matching began (cannot happen under the lock)
-                new.append(a.percept)
-                continue
-            anchor = reacquire(
-                old,
-                percepts[a.percept],
-                t,
-                color=colors[a.percept],
-                size=sizes[a.percept],
-                history_limit=limit,
-                memory=self.config.memory,
-            )
-            if TRACKING_KEY in anchor.extra:  # perceived again: the tracker's beliefs end
-                anchor = anchor.replace(
-                    extra={k: v for k, v in anchor.extra.items() if k != TRACKING_KEY}
-                )
+            redo = self._reacquisition(percepts[a.percept], t, colors[a.percept], sizes[a.percept])
+            anchor = redo(old)
             observed[anchor.symbol] = anchor
-            batch.update(anchor)
+            # A merge or another process's commit may replace the anchor before this frame
+            # commits: the re-acquisition is then re-applied on its new state.
+            batch.update(anchor, rebase=redo)
             outcomes[a.percept] = PerceptOutcome(
                 a.percept, anchor.symbol, Action.REACQUIRED, a.score, a.level
             )
@@ -268,6 +258,23 @@ class AnchorManager:
             match_s,
             write_s,
         )
+
+    def _reacquisition(
+        self, percept: PerceptAttributes, t: float, color: str, size: str
+    ) -> Callable[[Anchor], Anchor]:
+        """The re-acquisition of an anchor by ``percept``, as a function of the anchor's
+        state (so that it can be re-applied on a newer one)."""
+        limit, memory = self.history_limit, self.config.memory
+
+        def redo(anchor: Anchor) -> Anchor:
+            new = reacquire(
+                anchor, percept, t, color=color, size=size, history_limit=limit, memory=memory
+            )
+            if new.tracking is not None:  # perceived again: the tracker's beliefs end
+                new = new.replace(tracking=None)
+            return new
+
+        return redo
 
     @staticmethod
     def _category(p: PerceptAttributes) -> str:
@@ -306,7 +313,10 @@ class AnchorManager:
             if anchor is None:
                 log.warning("tracker estimated %r, which is not an unobserved anchor", est.symbol)
                 continue
-            batch.update(self._tracked(anchor, est, t))
+            batch.update(
+                self._tracked(anchor, est, t),
+                rebase=lambda current, est=est: self._tracked(current, est, t),  # type: ignore[misc]
+            )
             (lost if est.state is AnchorState.LOST else tracked).append(est.symbol)
         return tracked, lost
 
@@ -314,13 +324,7 @@ class AnchorManager:
         state = AnchorState.LOST if est.state is AnchorState.LOST else AnchorState.TRACKED
         position = est.position if est.position is not None else anchor.position
         obs = Observation(t, position, state, None, anchor.location)
-        updated = anchor.observe(obs, history_limit=self.history_limit)
-        extra = dict(anchor.extra)
-        if est.extra:
-            extra[TRACKING_KEY] = dict(est.extra)
-        else:
-            extra.pop(TRACKING_KEY, None)
-        return updated.replace(extra=extra)
+        return anchor.observe(obs, history_limit=self.history_limit, tracking=est.belief)
 
     # -- merge -----------------------------------------------------------------------------
 

@@ -365,5 +365,5 @@ def _best_pairs(
     want = ri * n_cols + ci
     at = np.minimum(np.searchsorted(code[by_code], want), len(code) - 1)
     k = by_code[at]
-    out = k[code[k] == want]
-    return out
+    found: NDArray[np.intp] = k[code[k] == want]
+    return found

@@ -7,102 +7,58 @@ size symbols decayed votes. The running means count at most ``memory`` observati
 they follow slow changes (lighting) instead of freezing. The category shown on the anchor
 is the leader of the class means; the symbol keeps the class it was acquired with.
 
-The accumulated state lives in ``anchor.extra["matching"]`` as lists of small objects
-(MongoDB field names may not contain the dots of class symbols, and FerretDB refuses nested
-arrays): ``{"n": 12, "classes": [{"c": category, "s": synset, "p": 0.71}, ...],
-"colors": [{"k": "red", "w": 3.4}, ...], "sizes": [{"k": "small", "w": 3.1}, ...]}``.
+The accumulated state is the anchor's typed field ``matching``
+(:class:`~anchoring.anchor_state.MatchState`), stored as the ``matching`` sub-document of the
+anchor's document (:mod:`anchoring.store.codec`). Its values are kept at the precision the
+store keeps (6 decimals), so an anchor read back from the database is the one in memory.
 """
 
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import dataclass
-from typing import Any, Final
+from typing import Final
 
 import numpy as np
 
+from anchoring.anchor_state import UNKNOWN_CATEGORY, MatchState
 from anchoring.model import Anchor, AnchorState, FloatArray, Observation
 from anchoring.perception.percept import PerceptAttributes
 
-MATCHING_KEY: Final = "matching"
-UNKNOWN_CATEGORY: Final = "object"
+__all__ = [
+    "MAX_CLASSES",
+    "UNKNOWN_CATEGORY",
+    "UNKNOWN_SYNSET",
+    "VOTE_DECAY",
+    "MatchState",
+    "acquire",
+    "anchor_classes",
+    "percept_hypotheses",
+    "reacquire",
+]
+
 UNKNOWN_SYNSET: Final = "object.n.01"
 MAX_CLASSES: Final = 8
 VOTE_DECAY: Final = 0.9
+_DIGITS: Final = 6
 
 
-@dataclass(frozen=True, slots=True)
-class MatchState:
-    """Accumulated static attributes of one anchor.
-
-    Attributes:
-        n: observations in the running means (at most the manager's ``memory``).
-        classes: class symbol → mean probability over the observations.
-        synsets: class symbol → WordNet synset.
-        colors, sizes: predicate → decayed vote weight.
-    """
-
-    n: int
-    classes: Mapping[str, float]
-    synsets: Mapping[str, str]
-    colors: Mapping[str, float]
-    sizes: Mapping[str, float]
-
-    @classmethod
-    def of(cls, anchor: Anchor) -> MatchState:
-        """The state stored on ``anchor``, or one made from its model fields (imported anchors)."""
-        raw = anchor.extra.get(MATCHING_KEY)
-        if isinstance(raw, Mapping):
-            try:
-                entries = raw.get("classes", ())
-                return cls(
-                    n=int(raw.get("n", 1)),
-                    classes={str(e["c"]): float(e["p"]) for e in entries},
-                    synsets={str(e["c"]): str(e.get("s", "")) for e in entries},
-                    colors={str(e["k"]): float(e["w"]) for e in raw.get("colors", ())},
-                    sizes={str(e["k"]): float(e["w"]) for e in raw.get("sizes", ())},
-                )
-            except (TypeError, ValueError, KeyError):
-                pass  # a foreign or damaged entry: fall back to the model fields
-        return cls(
-            n=1,
-            classes={anchor.category: max(anchor.class_probability, 1e-3)},
-            synsets={anchor.category: anchor.synset},
-            colors={anchor.color: 1.0} if anchor.color else {},
-            sizes={anchor.size: 1.0} if anchor.size else {},
-        )
-
-    def to_extra(self) -> dict[str, Any]:
-        return {
-            "n": self.n,
-            "classes": [
-                {"c": c, "s": self.synsets.get(c, ""), "p": round(p, 6)}
-                for c, p in self.classes.items()
-            ],
-            "colors": [{"k": k, "w": round(v, 6)} for k, v in self.colors.items()],
-            "sizes": [{"k": k, "w": round(v, 6)} for k, v in self.sizes.items()],
-        }
-
-    @property
-    def top_class(self) -> tuple[str, float]:
-        if not self.classes:
-            return UNKNOWN_CATEGORY, 0.0
-        c = max(self.classes, key=self.classes.__getitem__)
-        return c, self.classes[c]
+def _stored(state: MatchState) -> MatchState:
+    """``state`` at the precision it is stored with (the running means go on from there)."""
+    return MatchState(
+        state.n,
+        {c: round(p, _DIGITS) for c, p in state.classes.items()},
+        {c: state.synsets.get(c, "") for c in state.classes},
+        {k: round(w, _DIGITS) for k, w in state.colors.items()},
+        {k: round(w, _DIGITS) for k, w in state.sizes.items()},
+    )
 
 
-def anchor_classes(anchor: Anchor) -> dict[str, float]:
-    """The class distribution of an anchor: ``MatchState.of(anchor).classes``, parsing only
-    the classes (frame matching needs them for every candidate row it makes).
-
-    An entry that cannot be read falls back to the model fields, as :meth:`MatchState.of`.
-    """
-    raw = anchor.extra.get(MATCHING_KEY)
-    if isinstance(raw, Mapping):
-        try:
-            return {str(e["c"]): float(e["p"]) for e in raw.get("classes", ())}
-        except (TypeError, ValueError, KeyError):
-            pass
+def anchor_classes(anchor: Anchor) -> Mapping[str, float]:
+    """The class distribution of an anchor: ``MatchState.of(anchor).classes``, without
+    making the fallback state (frame matching needs it for every candidate row it makes)."""
+    matching = anchor.matching
+    if matching is not None:
+        return matching.classes
     return {anchor.category: max(anchor.class_probability, 1e-3)}
 
 
@@ -173,7 +129,7 @@ def acquire(
         color_histogram=percept.color_histogram.copy(),
         fsum=percept.fsum.copy(),
         history=(obs,) if history_limit > 0 else (),
-        extra={MATCHING_KEY: state.to_extra()},
+        matching=_stored(state),
     )
 
 
@@ -220,5 +176,5 @@ def reacquire(
         class_probability=min(max(probability, 0.0), 1.0),
         color_histogram=_mean(anchor.color_histogram, percept.color_histogram, w),
         fsum=_mean(anchor.fsum, percept.fsum, w),
-        extra={**anchor.extra, MATCHING_KEY: state.to_extra()},
+        matching=_stored(state),
     )

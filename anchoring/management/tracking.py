@@ -16,9 +16,10 @@ last state: nothing is written for them.
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass, field
-from typing import Any, Protocol
+from dataclasses import dataclass
+from typing import Protocol
 
+from anchoring.anchor_state import TrackingBelief
 from anchoring.model import Anchor, AnchorState, Vec3
 
 
@@ -48,16 +49,14 @@ class TrackEstimate:
         symbol: the anchor.
         state: :attr:`AnchorState.TRACKED` (position estimated) or :attr:`AnchorState.LOST`.
         position: the estimated position; ``None`` keeps the last one.
-        extra: stored under ``anchor.extra["tracking"]`` (e.g. weighted hypotheses
-            ``[{"relation": "under", "of": "cup-1", "p": 0.7}, ...]``), replacing the old
-            value; JSON-compatible values with string keys without dots and no arrays
-            directly inside arrays (FerretDB refuses nested arrays: use lists of objects).
+        belief: becomes ``anchor.tracking`` (weighted hypotheses, or why it was lost),
+            replacing the old one; ``None`` clears it.
     """
 
     symbol: str
     state: AnchorState = AnchorState.TRACKED
     position: Vec3 | None = None
-    extra: Mapping[str, Any] = field(default_factory=dict)
+    belief: TrackingBelief | None = None
 
 
 class Tracker(Protocol):
@@ -76,6 +75,3 @@ class NullTracker:
 
     def track(self, frame: TrackFrame) -> Sequence[TrackEstimate]:
         return ()
-
-
-TRACKING_KEY = "tracking"

@@ -55,6 +55,7 @@ class PerceptMessage:
     stamp: float
     frame_id: str
     percepts: tuple[PerceptAttributes, ...]
+    partition: str = ""  # the room, house or robot the stream belongs to ("" for none)
 
 
 def _fail(path: str, why: str) -> InvalidAnchorError:
@@ -230,8 +231,14 @@ def decode_message(doc: Any) -> PerceptMessage:
         raise _fail("percepts", "expected a list")
     if len(raw) > MAX_PERCEPTS:
         raise _fail("percepts", f"at most {MAX_PERCEPTS} percepts per message, got {len(raw)}")
+    partition = doc.get("partition", "")
+    if not isinstance(partition, str) or len(partition) > 200:
+        raise _fail("partition", "expected a string of at most 200 characters")
     return PerceptMessage(
-        stamp, frame_id, tuple(decode_percept(p, f"percepts[{i}]") for i, p in enumerate(raw))
+        stamp,
+        frame_id,
+        tuple(decode_percept(p, f"percepts[{i}]") for i, p in enumerate(raw)),
+        partition.strip(),
     )
 
 
@@ -271,16 +278,20 @@ def encode_message(
     stamp: float = 0.0,
     frame_id: str = "camera",
     digits: int = 6,
+    partition: str = "",
 ) -> dict[str, Any]:
     """The ``msg`` object of a ``/anchoring/percepts`` message (ROS 2 style stamp)."""
     sec = math.floor(stamp)
-    return {
+    msg: dict[str, Any] = {
         "header": {
             "stamp": {"sec": int(sec), "nanosec": round((stamp - sec) * 1e9) % 1_000_000_000},
             "frame_id": frame_id,
         },
         "percepts": [encode_percept(p, digits=digits) for p in percepts],
     }
+    if partition:
+        msg["partition"] = partition
+    return msg
 
 
 def publish_op(

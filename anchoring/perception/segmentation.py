@@ -128,7 +128,7 @@ def connected_components(
     remap = np.zeros(n, dtype=np.int32)
     order = keep[np.argsort(-areas[keep], kind="stable")]
     remap[order] = np.arange(1, order.size + 1, dtype=np.int32)
-    labels = remap[labels]
+    labels = remap[np.asarray(labels, dtype=np.intp)]
     comps = _bboxes(labels, areas[order]) if order.size else []
     return labels, comps
 

@@ -80,12 +80,9 @@ async def _write_to_store(
     progress: Callable[[int], object],
 ) -> int:
     store = AnchorStore(StoreConfig(uri, database=database, timeout_s=30.0))
-    if drop:
-        await store.open()
-        await store.db.drop_collection("anchors")
-        await store.db.drop_collection("symbol_counters")
-        await store.close()
     async with store:
+        if drop:
+            await store.drop()
         if len(store.index):
             raise AnchoringError(
                 f"the anchor space {database!r} at {uri} holds {len(store.index)} anchors; "

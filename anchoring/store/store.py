@@ -1,17 +1,17 @@
-"""AnchorStore: the MongoDB anchor space with an in-memory index of the working set.
+"""AnchorStore: the MongoDB anchor space, shared by any number of server processes.
+
+An :class:`AnchorStore` is the :class:`~anchoring.store.working_set.WorkingSet` of one
+process over the commit log in MongoDB (:mod:`anchoring.store.mongo_log`): :meth:`open`
+loads the anchor space (the legacy ``anchors`` snapshot and ``anchor_journal`` of earlier
+versions, read-only, then every commit of ``anchor_log``) and starts a follower that applies
+the commits of the other processes as they appear — by a change stream where the database
+has them (a replica set), otherwise by looking up the next sequence number every
+``follow_poll_s``. Compaction deletes, in the background, commits whose every anchor has
+been written again since (after ``retention_s``, so that followers have read them).
 
 Only what MongoDB 4.4+ and FerretDB v1 both serve correctly is used (DESIGN.md "MongoDB"):
-inserts, finds by ``_id``, ``find_one_and_update`` with ``$inc`` for symbol counters, full
-scans at start, ``delete_many`` with ``$in`` in the background. New anchors are inserted
-into ``anchors``; every later change is an insert into the journal (see
-:mod:`anchoring.store.journal` for why: on FerretDB each update or delete scans the whole
-collection, an insert does not).
-
-Every write is retried while the database is unreachable, up to ``write_deadline_s``; each
-document carries an ``_id`` made before the first attempt, so a retry after a lost
-acknowledgement cannot apply twice. A write that returns has been acknowledged by the
-database and is in the index; a write that raises left the index unchanged for the
-documents that were not acknowledged.
+inserts (each commit is one), finds by string ``_id``, full scans at start, ``delete_many``
+with ``$in`` in the background.
 """
 
 from __future__ import annotations
@@ -21,38 +21,36 @@ import contextlib
 import logging
 import time
 import warnings
-from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass
 from typing import Any, Final, Self
 
 from anchoring.errors import (
     AnchorNotFoundError,
-    DuplicateSymbolError,
     InvalidAnchorError,
     StoreError,
+    StoreUnavailableError,
 )
-from anchoring.model import Anchor, ChangeKind, make_symbol, normalize_category, symbol_number
-from anchoring.store.batch import AnchorChange, Write, WriteBatch, WriteKind
-from anchoring.store.codec import decode_anchor, encode_anchor
-from anchoring.store.driver import call, insert_idempotent
-from anchoring.store.index import AnchorIndex, AnchorQuery
-from anchoring.store.journal import JOURNAL, JournalOp, delete_entry, put_entry, replay
+from anchoring.model import Anchor
+from anchoring.store.codec import decode_anchor
+from anchoring.store.driver import call
+from anchoring.store.index import AnchorIndex
+from anchoring.store.journal import JOURNAL, JournalOp, replay
+from anchoring.store.log import Commit, OpKind
+from anchoring.store.mongo_log import BLOCKS, LOG, META, MongoLog, decode_commit
+from anchoring.store.working_set import WorkingSet
 
 with warnings.catch_warnings():
     # pymongo's optional OCSP support imports an old cryptography API at import time.
     warnings.simplefilter("ignore")
     import pymongo
-    from bson import ObjectId
-    from pymongo import AsyncMongoClient, ReplaceOne, ReturnDocument
-    from pymongo.asynchronous.collection import AsyncCollection
+    from pymongo import AsyncMongoClient
+    from pymongo import errors as mongo_errors
     from pymongo.asynchronous.database import AsyncDatabase
 
 log = logging.getLogger(__name__)
 
-ANCHORS: Final = "anchors"
-COUNTERS: Final = "symbol_counters"
-
-Listener = Callable[[Sequence[AnchorChange]], None]
+ANCHORS: Final = "anchors"  # legacy snapshot (read at start, never written)
+COUNTERS: Final = "symbol_counters"  # legacy symbol counters (read at start)
 
 
 @dataclass(frozen=True, slots=True)
@@ -63,10 +61,14 @@ class StoreConfig:
         uri: MongoDB connection string (``mongodb://host:port/``).
         database: name of the anchor-space database.
         timeout_s: timeout of every database call (pymongo ``timeoutMS``).
-        write_deadline_s: how long a write keeps retrying while the database is down.
+        write_deadline_s: how long a commit keeps retrying while the database is down.
         history_limit: volatile-history entries kept per anchor.
-        insert_batch: documents per ``insert_many`` command.
-        compact_after: superseded journal entries that trigger a background compaction.
+        insert_batch: anchors per commit of :meth:`AnchorStore.import_anchors`.
+        compact_after: superseded commits that trigger a background compaction.
+        retention_s: superseded commits are kept at least this long (followers read them).
+        follow_poll_s: how often the follower looks for other processes' commits when
+            the database has no change streams; 0 turns following off.
+        origin: this process's name in the log (default: host, pid and a random part).
     """
 
     uri: str
@@ -74,36 +76,35 @@ class StoreConfig:
     timeout_s: float = 5.0
     write_deadline_s: float = 10.0
     history_limit: int = 64
-    insert_batch: int = 500
+    insert_batch: int = 250
     compact_after: int = 2000
+    retention_s: float = 60.0
+    follow_poll_s: float = 0.02
+    origin: str | None = None
 
 
-class AnchorStore:
-    """The anchor space: MongoDB documents plus the in-memory :class:`AnchorIndex`.
-
-    Use as ``async with AnchorStore(config) as store:``; :meth:`open` loads the working
-    set. All writes go through this object (one writer per process), serialized by a
-    lock so that the index follows the order in which MongoDB acknowledged them.
-    """
+class AnchorStore(WorkingSet):
+    """The anchor space in MongoDB (module docs); ``async with AnchorStore(config) as s:``."""
 
     def __init__(self, config: StoreConfig) -> None:
         self.config = config
-        self.index = AnchorIndex()
         self._client: AsyncMongoClient[dict[str, Any]] | None = None
-        self._revs: dict[str, int] = {}
-        self._counters: dict[str, int] = {}
-        self._lock = asyncio.Lock()
-        self._listeners: list[Listener] = []
-        self._latest: dict[str, ObjectId] = {}  # newest journal entry per symbol
-        self._garbage: list[ObjectId] = []  # superseded journal entries
-        self._dead_snapshots: list[str] = []  # snapshot documents of deleted anchors
+        self._mongo_log: MongoLog | None = None
+        super().__init__(_ClosedLog(), history_limit=config.history_limit, origin=config.origin)
+        self._latest: dict[str, int] = {}  # symbol → the commit holding its current state
+        self._live: dict[int, int] = {}  # commit → how many of its ops are current
+        self._keep: set[int] = set()  # commits with deletes or leases: never superseded
+        self._garbage: list[tuple[int, float]] = []  # (commit, when it became garbage)
         self._compaction: asyncio.Task[int] | None = None
+        self._follower: asyncio.Task[None] | None = None
+        self.following = ""  # "change stream", "polling" or "" (not following)
+        self._closing = False
         self.loaded_at: float | None = None
 
     # -- lifecycle -----------------------------------------------------------------------
 
     async def open(self) -> Self:
-        """Connect, create the indexes and load the working set into memory.
+        """Connect, create the indexes, load the anchor space and start following.
 
         Raises:
             StoreUnavailableError: the database cannot be reached within the timeout.
@@ -118,12 +119,25 @@ class AnchorStore:
             connectTimeoutMS=timeout_ms,
             appname="semantic-anchor-server",
         )
+        self._mongo_log = MongoLog(
+            self.db, self.origin, write_deadline_s=self.config.write_deadline_s
+        )
+        self.log = self._mongo_log
         await call(self._ensure_indexes)
-        await call(self._load)
+        await self._load()
         self.loaded_at = time.time()
+        self._closing = False
+        if self.config.follow_poll_s > 0:
+            self._follower = asyncio.create_task(self._follow(), name="anchor-log-follower")
         return self
 
     async def close(self) -> None:
+        self._closing = True
+        if self._follower is not None:
+            # The driver can swallow a cancellation in a call; the flag ends the loop then.
+            self._follower.cancel()
+            await asyncio.wait([self._follower], timeout=5.0)
+            self._follower = None
         if self._compaction is not None and not self._compaction.done():
             with contextlib.suppress(Exception):
                 await asyncio.wait_for(asyncio.shield(self._compaction), 10.0)
@@ -148,14 +162,6 @@ class AnchorStore:
             raise StoreError("the anchor store is not open")
         return self._client[self.config.database]
 
-    @property
-    def _anchors(self) -> AsyncCollection[dict[str, Any]]:
-        return self.db[ANCHORS]
-
-    @property
-    def _journal(self) -> AsyncCollection[dict[str, Any]]:
-        return self.db[JOURNAL]
-
     async def ping(self) -> float:
         """Round-trip a ``ping`` and return its latency in seconds.
 
@@ -166,412 +172,198 @@ class AnchorStore:
         await call(lambda: self.db.command("ping"))
         return time.perf_counter() - start
 
-    def add_listener(self, listener: Listener) -> None:
-        """Call ``listener`` with the changes of every acknowledged write, in order."""
-        self._listeners.append(listener)
+    async def drop(self) -> None:
+        """Delete the whole anchor space (every collection of the store) and start empty.
 
-    def remove_listener(self, listener: Listener) -> None:
-        self._listeners.remove(listener)
+        Raises:
+            StoreUnavailableError: the database is unreachable.
+        """
+        for name in (LOG, META, BLOCKS, ANCHORS, JOURNAL, COUNTERS):
+            await call(lambda name=name: self.db.drop_collection(name))  # type: ignore[misc]
+        await call(self._ensure_indexes)
+        await self._load()
 
     async def _ensure_indexes(self) -> None:
-        anchors = self._anchors
-        await anchors.create_index([("symbol", pymongo.ASCENDING)], unique=True, name="symbol")
-        await anchors.create_index(
-            [
-                ("description.class", pymongo.ASCENDING),
-                ("description.color", pymongo.ASCENDING),
-                ("description.size", pymongo.ASCENDING),
-            ],
-            name="description",
-        )
-        await anchors.create_index([("hypernyms", pymongo.ASCENDING)], name="hypernyms")
-        await anchors.create_index([("synset", pymongo.ASCENDING)], name="synset")
-        await self._journal.create_index([("symbol", pymongo.ASCENDING)], name="symbol")
+        await self.db[LOG].create_index([("symbols", pymongo.ASCENDING)], name="symbols")
 
     async def _load(self) -> None:
-        snapshots = [doc async for doc in self._anchors.find({}, batch_size=2000)]
-        journal = [doc async for doc in self._journal.find({}, batch_size=2000)]
-        state = replay(snapshots, journal)
+        """The legacy snapshot and journal (read-only), then every commit of the log."""
+        db = self.db
+        snapshots = await call(lambda: db[ANCHORS].find({}, batch_size=2000).to_list(None))
+        journal = await call(lambda: db[JOURNAL].find({}, batch_size=2000).to_list(None))
+        legacy = replay(snapshots, journal)
         index = AnchorIndex()
-        index.put_many(state.anchors)
-        for old, keeper in state.aliases.items():
+        index.put_many(legacy.anchors)
+        for old, keeper in legacy.aliases.items():
             index.remove(old, merged_into=index.resolve(keeper))
-        async for doc in self.db[COUNTERS].find({}):
+        counters = await call(lambda: db[COUNTERS].find({}).to_list(None))
+        for doc in counters:
             category = str(doc["_id"])
-            state.numbers[category] = max(state.numbers.get(category, 0), int(doc.get("n", 0)))
-        self.index, self._revs, self._counters = index, state.revs, state.numbers
-        self._latest, self._garbage = state.latest, state.garbage
-        self._dead_snapshots = state.dead_snapshots
+            legacy.numbers[category] = max(legacy.numbers.get(category, 0), int(doc.get("n", 0)))
+        self.index, self._revs, self._numbers = index, dict(legacy.revs), dict(legacy.numbers)
+        self.revision = 0
+        assert self._mongo_log is not None
+        commits = await self._mongo_log.read_all()
+        for commit in commits:
+            self._apply(commit)
+        # What a process that stopped left as garbage is this one's to compact.
+        self._garbage = [(seq, 0.0) for seq, live in self._live.items() if live == 0]
+        self._garbage = [g for g in self._garbage if g[0] not in self._keep]
         log.info(
-            "loaded %d anchors (%d snapshots, %d journal entries)",
+            "loaded %d anchors (%d legacy documents, %d commits, revision %d)",
             len(index),
-            len(snapshots),
-            len(journal),
+            len(snapshots) + len(journal),
+            len(commits),
+            self.revision,
         )
 
-    # -- symbols -------------------------------------------------------------------------
+    # -- following the other processes ---------------------------------------------------
 
-    async def allocate_symbols(self, category: str, count: int = 1) -> list[str]:
-        """Reserve ``count`` new symbols ``category-N``, unique across restarts and processes.
-
-        Raises:
-            InvalidAnchorError: ``category`` is not a valid class symbol.
-            StoreUnavailableError: the database is unreachable.
-        """
-        category = normalize_category(category)
-        if count < 1:
-            return []
-        floor = self._counters.get(category, 0)
-
-        async def bump() -> int:
-            doc = await self.db[COUNTERS].find_one_and_update(
-                {"_id": category},
-                {"$inc": {"n": count}},
-                upsert=True,
-                return_document=ReturnDocument.AFTER,
-            )
-            return int(doc["n"]) if doc else count
-
-        top = await call(bump)
-        if top - count < floor:
-            # The counter fell behind anchors created without it (older data, another tool):
-            # jump past them, never reuse a number.
-            top = floor + count
-            await call(
-                lambda: self.db[COUNTERS].replace_one(
-                    {"_id": category}, {"_id": category, "n": top}, upsert=True
-                )
-            )
-        self._counters[category] = top
-        return [make_symbol(category, n) for n in range(top - count + 1, top + 1)]
-
-    async def allocate_symbol(self, category: str) -> str:
-        """Reserve one new symbol for ``category`` (see :meth:`allocate_symbols`)."""
-        return (await self.allocate_symbols(category, 1))[0]
-
-    def note_external_symbols(self, symbols: Iterable[str]) -> None:
-        """Make the counters skip the numbers of symbols made without :meth:`allocate_symbols`."""
-        for symbol in symbols:
-            category, number = symbol_number(symbol)
-            self._counters[category] = max(self._counters.get(category, 0), number)
-
-    async def sync_counters(self) -> None:
-        """Persist the in-memory counter floors (after bulk imports with external symbols).
-
-        A replace on the small counters collection is cheap even on FerretDB.
-
-        Raises:
-            StoreUnavailableError: the database is unreachable.
-        """
-        counters = self.db[COUNTERS]
-        ops = [
-            ReplaceOne({"_id": c}, {"_id": c, "n": n}, upsert=True)
-            for c, n in self._counters.items()
-        ]
-        for start in range(0, len(ops), 32):  # FerretDB hangs on 50+ updates a command
-            chunk = ops[start : start + 32]
-
-            async def write(chunk: list[ReplaceOne[Any]] = chunk) -> None:
-                await counters.bulk_write(chunk, ordered=True)
-
-            await call(write)
-
-    # -- writes --------------------------------------------------------------------------
-
-    async def create(self, anchor: Anchor) -> Anchor:
-        """Insert a new anchor.
-
-        Raises:
-            DuplicateSymbolError: an anchor with this symbol exists, or existed.
-            StoreUnavailableError: the database is unreachable; nothing was written.
-        """
-        await self.apply(WriteBatch().create(anchor))
-        return anchor
-
-    async def update(self, anchor: Anchor) -> Anchor:
-        """Replace an existing anchor by its new state.
-
-        Raises:
-            AnchorNotFoundError: no anchor has this symbol.
-            StoreUnavailableError: the database is unreachable; nothing was written.
-        """
-        await self.apply(WriteBatch().update(anchor))
-        return anchor
-
-    async def delete(self, symbol: str) -> Anchor:
-        """Delete an anchor (its symbol is never reused) and return its last state.
-
-        Raises:
-            AnchorNotFoundError: no anchor has this symbol.
-            StoreUnavailableError: the database is unreachable; nothing was written.
-        """
-        anchor = self.index.get(symbol)
-        if anchor is None:
-            raise AnchorNotFoundError(symbol)
-        await self.apply(WriteBatch().delete(anchor.symbol))
-        return anchor
-
-    async def merge(self, keep: str, absorbed: Sequence[str]) -> Anchor:
-        """Merge anchors into ``keep``: their symbols stay valid as aliases of the keeper.
-
-        The keeper keeps its attributes; the histories are interleaved by time.
-
-        Raises:
-            AnchorNotFoundError: one of the symbols does not exist.
-            InvalidAnchorError: ``keep`` is among ``absorbed``.
-            StoreUnavailableError: the database is unreachable.
-        """
-        keeper = self.index.get(keep)
-        if keeper is None:
-            raise AnchorNotFoundError(keep)
-        found: dict[str, Anchor] = {}  # an anchor named twice (or by an alias) merges once
-        for symbol in absorbed:
-            other = self.index.get(symbol)
-            if other is None:
-                raise AnchorNotFoundError(symbol)
-            if other.symbol == keeper.symbol:
-                raise InvalidAnchorError(f"cannot merge {symbol!r} into itself")
-            found[other.symbol] = other
-        others = list(found.values())
-        merged_ids = list(keeper.merged)
-        history = list(keeper.history)
-        for other in others:
-            merged_ids.extend([other.symbol, *other.merged])
-            history.extend(other.history)
-        history.sort(key=lambda o: o.t)
-        new = keeper.replace(
-            merged=tuple(dict.fromkeys(merged_ids)),
-            history=tuple(history[-self.config.history_limit :]),
-            created=min([keeper.created, *(o.created for o in others)]),
-            last_seen=max([keeper.last_seen, *(o.last_seen for o in others)]),
-        )
-        batch = WriteBatch().update(new)
-        for other in others:
-            batch.delete(other.symbol, merged_into=new.symbol)
-        await self.apply(batch)
-        return new
-
-    async def apply(self, batch: WriteBatch) -> list[AnchorChange]:
-        """Apply a batch of writes: creates are inserted into ``anchors``, updates and
-        deletes into the journal, ``insert_batch`` documents a command.
-
-        Returns the changes, which listeners also receive.
-
-        Raises:
-            DuplicateSymbolError: a create names an existing symbol (nothing was written).
-            AnchorNotFoundError: an update or delete names a missing symbol (nothing written).
-            InvalidAnchorError: the batch names a symbol twice.
-            StoreUnavailableError: the database became unreachable; the commands
-                acknowledged before that are applied (and reported to listeners), the rest
-                are not.
-            StoreWriteError: the database refused a document.
-        """
-        if not batch:
-            return []
-        async with self._lock:
-            self._validate(batch.writes)
-            now = time.time()
-            changes: list[AnchorChange] = []
-            creates = [w for w in batch.writes if w.kind is WriteKind.CREATE]
-            journaled = [w for w in batch.writes if w.kind is not WriteKind.CREATE]
-            size = self.config.insert_batch
+    async def _follow(self) -> None:
+        """Apply other processes' commits as they appear, for as long as the store is open."""
+        if await self._follow_change_stream():
+            return
+        self.following = "polling"
+        assert self._mongo_log is not None
+        mongo_log = self._mongo_log
+        delay = self.config.follow_poll_s
+        last_ok = time.monotonic()
+        while self._following():
             try:
-                for start in range(0, len(creates), size):
-                    changes.extend(await self._insert_anchors(creates[start : start + size], now))
-                for start in range(0, len(journaled), size):
-                    changes.extend(await self._append(journaled[start : start + size], now))
-            finally:
-                if changes:
-                    self._notify(changes)
-            self._maybe_compact()
-            return changes
-
-    async def _insert_anchors(self, writes: Sequence[Write], now: float) -> list[AnchorChange]:
-        docs = []
-        for write in writes:
-            assert write.anchor is not None
-            docs.append(encode_anchor(self._trimmed(write.anchor), rev=1, updated=now))
-        refused = await insert_idempotent(
-            self._anchors, docs, deadline_s=self.config.write_deadline_s
-        )
-        accepted = [w for i, w in enumerate(writes) if i not in set(refused)]
-        changes = self._commit(accepted, now, {})
-        if refused:
-            # Another process (or tool) created these symbols: the others are in.
-            self._notify(changes)
-            raise DuplicateSymbolError(writes[refused[0]].symbol)
-        return changes
-
-    async def _append(self, writes: Sequence[Write], now: float) -> list[AnchorChange]:
-        entries = []
-        for write in writes:
-            rev = self._revs.get(write.symbol, 0) + 1
-            if write.kind is WriteKind.DELETE:
-                entry = delete_entry(write.symbol, rev=rev, now=now, merged_into=write.merged_into)
-            else:
-                assert write.anchor is not None
-                entry = put_entry(self._trimmed(write.anchor), rev=rev, now=now)
-            entries.append(entry)
-        # Journal ids are ours alone: a duplicate can only be a lost acknowledgement.
-        await insert_idempotent(self._journal, entries, deadline_s=self.config.write_deadline_s)
-        ids = {w.symbol: e["_id"] for w, e in zip(writes, entries, strict=True)}
-        return self._commit(writes, now, ids)
-
-    def _trimmed(self, anchor: Anchor) -> Anchor:
-        if len(anchor.history) > self.config.history_limit:
-            return anchor.replace(history=anchor.history[-self.config.history_limit :])
-        return anchor
-
-    async def import_anchors(
-        self,
-        anchors: Iterable[Anchor],
-        *,
-        batch_size: int = 500,
-        notify: bool = True,
-        progress: Callable[[int], object] | None = None,
-    ) -> int:
-        """Insert many new anchors fast (seeding, imports); return how many were inserted.
-
-        Symbols made outside :meth:`allocate_symbols` are accounted for in the counters.
-
-        Raises:
-            DuplicateSymbolError: an anchor with one of the symbols exists already (the
-                batches before it are imported).
-            StoreUnavailableError: the database became unreachable (batches acknowledged
-                before that stay imported).
-        """
-        total = 0
-        batch: list[Anchor] = []
-
-        async def flush() -> None:
-            nonlocal total
-            writes = [Write(WriteKind.CREATE, a.symbol, a) for a in batch]
-            async with self._lock:
-                self._validate(writes)
-                changes = await self._insert_anchors(writes, time.time())
-            if notify:
-                self._notify(changes)
-            total += len(batch)
-            if progress is not None:
-                progress(len(batch))
-            batch.clear()
-
-        for anchor in anchors:
-            batch.append(anchor)
-            if len(batch) >= batch_size:
-                await flush()
-        if batch:
-            await flush()
-        await self.sync_counters()
-        return total
-
-    def _validate(self, writes: Sequence[Write]) -> None:
-        seen: set[str] = set()
-        for write in writes:
-            if write.symbol in seen:
-                raise InvalidAnchorError(f"symbol {write.symbol!r} appears twice in one batch")
-            seen.add(write.symbol)
-            exists = write.symbol in self.index
-            if write.kind is WriteKind.CREATE:
-                if exists or write.symbol in self._revs:
-                    raise DuplicateSymbolError(write.symbol)
-            elif not exists:
-                raise AnchorNotFoundError(write.symbol)
-
-    def _commit(
-        self, writes: Sequence[Write], now: float, journal_ids: dict[str, ObjectId]
-    ) -> list[AnchorChange]:
-        changes = []
-        for write in writes:
-            self._revs[write.symbol] = self._revs.get(write.symbol, 0) + 1
-            entry = journal_ids.get(write.symbol)
-            if entry is not None:
-                previous = self._latest.get(write.symbol)
-                if previous is not None:
-                    self._garbage.append(previous)
-                self._latest[write.symbol] = entry
-            if write.kind is WriteKind.DELETE:
-                self.index.remove(write.symbol, merged_into=write.merged_into)
-                self._dead_snapshots.append(write.symbol)
-                kind = ChangeKind.MERGED if write.merged_into else ChangeKind.DELETED
-                changes.append(AnchorChange(kind, write.symbol, None, now, write.merged_into))
+                commit = await mongo_log.read(self.revision + 1)
+                if commit is None and time.monotonic() - last_ok > self.config.retention_s / 2:
+                    await self._resync()  # may have missed compacted commits while away
+                last_ok = time.monotonic()
+                delay = self.config.follow_poll_s
+            except StoreUnavailableError as exc:
+                log.warning("cannot follow the anchor log (%s); retrying", exc)
+                delay = min(max(delay * 2, 0.1), 2.0)
+                commit = None
+            except InvalidAnchorError as exc:
+                log.error("cannot read commit %d: %s", self.revision + 1, exc)
+                delay, commit = 1.0, None
+            except StoreError as exc:  # the client was closed under the follower
+                if not self._following():
+                    return
+                log.error("cannot follow the anchor log: %s", exc)
+                delay, commit = 1.0, None
+            if commit is None:
+                await asyncio.sleep(delay)
                 continue
-            assert write.anchor is not None
-            anchor = self._trimmed(write.anchor)
-            self.index.put(anchor)
-            category, number = symbol_number(anchor.symbol)
-            self._counters[category] = max(self._counters.get(category, 0), number)
-            kind = ChangeKind.CREATED if write.kind is WriteKind.CREATE else ChangeKind.UPDATED
-            changes.append(AnchorChange(kind, anchor.symbol, anchor, now))
-        return changes
+            async with self._lock:
+                self.receive(commit)  # a no-op when this process appended it meanwhile
 
-    def _notify(self, changes: Sequence[AnchorChange]) -> None:
-        for listener in list(self._listeners):
-            try:
-                listener(changes)
-            except Exception:
-                # A listener's bug must not make an acknowledged write look failed.
-                log.exception("anchor change listener %r failed", listener)
+    def _following(self) -> bool:
+        return not self._closing
+
+    async def _follow_change_stream(self) -> bool:
+        """Follow through a change stream; ``False`` at once when the database has none."""
+        try:
+            stream = await self.db[LOG].watch([{"$match": {"operationType": "insert"}}])
+        except mongo_errors.PyMongoError as exc:
+            log.info("no change streams (%s): following the anchor log by polling", exc)
+            return False
+        self.following = "change stream"
+        async with stream:
+            await self.catch_up()  # what was committed before the stream opened
+            async for change in stream:
+                try:
+                    commit = decode_commit(change["fullDocument"])
+                except (InvalidAnchorError, KeyError) as exc:
+                    log.error("cannot read a commit of the change stream: %s", exc)
+                    continue
+                async with self._lock:
+                    if commit.seq > self.revision + 1:
+                        await self._catch_up()
+                    self.receive(commit)
+        return True
+
+    async def _resync(self) -> None:
+        """Catch up with one scan when commits the follower has not read were compacted."""
+        assert self._mongo_log is not None
+        if await self._mongo_log.compacted() <= self.revision:
+            return
+        commits = await self._mongo_log.read_all(after=self.revision)
+        async with self._lock:
+            for commit in commits:
+                if commit.seq > self.revision:
+                    self.revision = commit.seq - 1  # the gap was superseded commits
+                    self.receive(commit)
 
     # -- compaction ----------------------------------------------------------------------
 
+    def _applied(self, commit: Commit) -> None:
+        now = time.time()
+        live = 0
+        for op in commit.ops:
+            previous = self._latest.get(op.symbol)
+            if previous is not None and previous in self._live:
+                self._live[previous] -= 1
+                if self._live[previous] == 0 and previous not in self._keep:
+                    self._garbage.append((previous, now))
+            self._latest[op.symbol] = commit.seq
+            live += 1
+            if op.kind is OpKind.DELETE:
+                self._keep.add(commit.seq)
+        if commit.lease is not None:
+            self._keep.add(commit.seq)
+        self._live[commit.seq] = live
+        if live == 0 and commit.seq not in self._keep:
+            self._garbage.append((commit.seq, now))
+        if self._mongo_log is not None:
+            self._maybe_compact()
+
     def _maybe_compact(self) -> None:
-        pending = len(self._garbage) + len(self._dead_snapshots)
         running = self._compaction is not None and not self._compaction.done()
-        if pending >= self.config.compact_after and not running:
-            self._compaction = asyncio.create_task(self.compact())
+        if len(self._garbage) >= self.config.compact_after and not running:
+            with contextlib.suppress(RuntimeError):  # no running loop (closing)
+                self._compaction = asyncio.get_running_loop().create_task(self.compact())
 
-    async def compact(self) -> int:
-        """Delete superseded journal entries and the snapshots of deleted anchors.
-
-        Runs in the background after ``compact_after`` superseded entries; each command
-        deletes up to a thousand documents with one scan. Returns how many were deleted.
+    async def compact(self, *, retention_s: float | None = None) -> int:
+        """Delete superseded commits older than the retention; return how many.
 
         Raises:
             StoreUnavailableError: the database is unreachable (what was not deleted is
                 kept for the next compaction).
         """
-        garbage, self._garbage = self._garbage, []
-        dead, self._dead_snapshots = self._dead_snapshots, []
-        deleted = 0
+        assert self._mongo_log is not None
+        retention = self.config.retention_s if retention_s is None else retention_s
+        horizon = time.time() - retention
+        due = [seq for seq, when in self._garbage if when <= horizon]
+        if not due:
+            return 0
+        chosen = set(due)
+        self._garbage = [g for g in self._garbage if g[0] not in chosen]
         try:
-            while garbage:
-                deleted += await _delete_ids(self._journal, garbage[:1000])
-                garbage = garbage[1000:]
-            while dead:
-                deleted += await _delete_ids(self._anchors, dead[:1000])
-                dead = dead[1000:]
-        finally:
-            self._garbage.extend(garbage)
-            self._dead_snapshots.extend(dead)
-        log.info("compacted the anchor journal: %d documents deleted", deleted)
+            deleted = await self._mongo_log.delete(sorted(due), below=max(due))
+        except StoreError:
+            self._garbage.extend((seq, 0.0) for seq in due)
+            raise
+        for seq in due:
+            self._live.pop(seq, None)
+        log.info("compacted the anchor log: %d commits deleted", deleted)
         return deleted
-
-    async def set_hypernyms(self, synset: str, hypernyms: Sequence[str]) -> int:
-        """Set the hypernym-path field of every anchor of ``synset``; return how many changed.
-
-        Raises:
-            StoreUnavailableError: the database is unreachable.
-        """
-        wanted = tuple(dict.fromkeys(hypernyms))
-        batch = WriteBatch()
-        for symbol in self.index.symbols(AnchorQuery(synset=synset)):
-            anchor = self.index.get(symbol)
-            if anchor is not None and anchor.hypernyms != wanted:
-                batch.update(anchor.replace(hypernyms=wanted))
-        await self.apply(batch)
-        return len(batch)
 
     # -- reads that must hit the database ------------------------------------------------
 
     async def fetch(self, symbol: str) -> Anchor:
-        """Read an anchor from MongoDB (bypassing the index), following merges.
+        """Read an anchor from MongoDB (bypassing the working set), following merges.
 
         Raises:
             AnchorNotFoundError: no live anchor has this symbol.
             StoreUnavailableError: the database is unreachable.
         """
-        entries = await call(lambda: self._journal.find({"symbol": symbol}).to_list(None))
+        docs = await call(lambda: self.db[LOG].find({"symbols": symbol}).to_list(None))
+        if docs:
+            commit = decode_commit(max(docs, key=lambda d: int(d["seq"])))
+            op = next(o for o in reversed(commit.ops) if o.symbol == symbol)
+            if op.kind is OpKind.DELETE:
+                if op.merged_into:
+                    return await self.fetch(op.merged_into)
+                raise AnchorNotFoundError(symbol)
+            assert op.anchor is not None
+            return op.anchor
+        entries = await call(lambda: self.db[JOURNAL].find({"symbol": symbol}).to_list(None))
         if entries:
             entry = max(entries, key=lambda e: e["_id"])
             if entry.get("op") == JournalOp.DELETE:
@@ -579,12 +371,23 @@ class AnchorStore:
                     return await self.fetch(str(entry["merged_into"]))
                 raise AnchorNotFoundError(symbol)
             return decode_anchor(entry["doc"])
-        doc = await call(lambda: self._anchors.find_one({"_id": symbol}))
+        doc = await call(lambda: self.db[ANCHORS].find_one({"_id": symbol}))
         if doc is None:
             raise AnchorNotFoundError(symbol)
         return decode_anchor(doc)
 
 
-async def _delete_ids(collection: AsyncCollection[dict[str, Any]], ids: Sequence[Any]) -> int:
-    result = await call(lambda: collection.delete_many({"_id": {"$in": list(ids)}}))
-    return int(result.deleted_count)
+class _ClosedLog:
+    """The log of a store that is not open: every use says so."""
+
+    class _Symbols:
+        async def allocate(self, category: str, count: int, floor: int) -> list[int]:
+            raise StoreError("the anchor store is not open")
+
+    symbols = _Symbols()
+
+    async def append(self, commit: Commit) -> None:
+        raise StoreError("the anchor store is not open")
+
+    async def read(self, seq: int) -> Commit | None:
+        raise StoreError("the anchor store is not open")

@@ -3,19 +3,12 @@
 :class:`AnchorTracker` plugs into anchor management's *track* hook
 (``AnchorManager(space, tracker=AnchorTracker())``) and keeps, for every active anchor that
 is not perceived, a multi-modal belief of weighted relational hypotheses ("under cup-2 with
-0.7, under cup-1 with 0.3"), stored in ``anchor.extra["tracking"]``.
+0.7, under cup-1 with 0.3"), stored as the anchor's typed field ``tracking``
+(:class:`TrackingBelief`).
 """
 
-from anchoring.tracking.belief import (
-    Belief,
-    Hypothesis,
-    LostReason,
-    Relation,
-    StoredBelief,
-    StoredHypothesis,
-    belief_extra,
-    read_extra,
-)
+from anchoring.anchor_state import LostReason, Relation, TrackingBelief, TrackingHypothesis
+from anchoring.tracking.belief import Belief, Hypothesis, lost_belief, stored_belief
 from anchoring.tracking.evidence import CoverConfig, ObservedSet, View
 from anchoring.tracking.tracker import AnchorTracker, TrackerConfig, TrackerStats
 from anchoring.tracking.view import CameraView
@@ -29,11 +22,11 @@ __all__ = [
     "LostReason",
     "ObservedSet",
     "Relation",
-    "StoredBelief",
-    "StoredHypothesis",
     "TrackerConfig",
     "TrackerStats",
+    "TrackingBelief",
+    "TrackingHypothesis",
     "View",
-    "belief_extra",
-    "read_extra",
+    "lost_belief",
+    "stored_belief",
 ]

@@ -1,4 +1,4 @@
-"""Beliefs about unobserved anchors: weighted relational hypotheses and their JSON form.
+"""Beliefs about unobserved anchors: weighted relational hypotheses and their stored form.
 
 A :class:`Belief` is a mixture of :class:`Hypothesis` es (Persson 2019 §7.3 asks for
 multi-modal beliefs). Each hypothesis is one *relational* explanation of why the object is
@@ -12,49 +12,39 @@ not perceived, with a Gaussian (isotropic, ``sigma`` metres) over its position:
   keeps its own motion: the velocity it was last seen with, fading (objects stop), and a
   spread that grows with that speed (a hand that left the view could be anywhere soon).
 
-The stored form, ``anchor.extra["tracking"]`` (see :func:`belief_extra`), holds no arrays
-inside arrays (FerretDB refuses them)::
-
-    {"v": 1, "since": 1700000002.4, "updated": 1700000009.8, "confidence": 0.97,
-     "hypotheses": [{"relation": "under", "of": "cup-2", "p": 0.71, "sigma": 0.021,
-                     "carried": true, "position": {"x": 0.1, "y": 0.05, "z": 0.78}}, ...]}
-
-and, once the anchor is lost, ``{"v": 1, "since": ..., "updated": ..., "confidence": 0.04,
-"lost": 1700000011.0, "reason": "gone", "hypotheses": []}`` (reasons: :class:`LostReason`;
-``"successor": "apple-2"`` when a new look-alike anchor took its place).
+The stored form is the anchor's typed field ``tracking``
+(:class:`~anchoring.anchor_state.TrackingBelief`, see :func:`stored_belief`): the
+hypotheses best first, each with its relation, reference, weight, spread and position;
+once the anchor is lost, no hypotheses and why (:class:`LostReason`; with the new
+look-alike anchor that took its place as ``successor``). The store keeps it as the
+``tracking`` sub-document (:mod:`anchoring.store.codec`).
 """
 
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
 from dataclasses import dataclass, field
-from enum import StrEnum
 from typing import Any, Final
 
-from anchoring.management.tracking import TRACKING_KEY
+from anchoring.anchor_state import LostReason, Relation, TrackingBelief, TrackingHypothesis
 from anchoring.model import Anchor, AnchorState, Vec3
 
-FORMAT_VERSION: Final = 1
-
-
-class Relation(StrEnum):
-    """Why an anchor is not perceived, as the dialogue layer names it."""
-
-    AT = "at"  # free: where it was (or is heading), nothing known hides it
-    BEHIND = "behind"  # free: an observed object stands where it would hide it
-    UNDER = "under"  # contact: an observed object covers it from above and carries it along
-    IN = "in"  # contact: inside an observed object (whose centre is not above it)
-
+__all__ = [
+    "CONTACT",
+    "SUMMARY_HYPOTHESES",
+    "Belief",
+    "Hypothesis",
+    "LostReason",
+    "Relation",
+    "TrackingBelief",
+    "TrackingHypothesis",
+    "lost_belief",
+    "stored_belief",
+    "tracking_summary",
+]
 
 CONTACT: Final = frozenset({Relation.UNDER, Relation.IN})
-
-
-class LostReason(StrEnum):
-    GONE = "gone"  # looked for where it should be and not there
-    UNCERTAIN = "uncertain"  # the position spread beyond use (a carrier left the view)
-    FORGOTTEN = "forgotten"  # unseen for so long that the belief decayed
-    REPLACED = "replaced"  # a new look-alike anchor appeared where it was believed to be
+_DIGITS: Final = 4  # stored weights, spreads and positions: 0.1 mm is plenty
 
 
 @dataclass(slots=True)
@@ -141,101 +131,44 @@ class Belief:
         return self.hypotheses[0]
 
 
-def point(v: Vec3) -> dict[str, float]:
-    return {"x": round(v[0], 4), "y": round(v[1], 4), "z": round(v[2], 4)}
+def _rounded(v: Vec3) -> Vec3:
+    return (round(v[0], _DIGITS), round(v[1], _DIGITS), round(v[2], _DIGITS))
 
 
-def _vec(value: Any) -> Vec3:
-    return (float(value["x"]), float(value["y"]), float(value["z"]))
-
-
-def belief_extra(belief: Belief) -> dict[str, Any]:
-    """The JSON form of a belief (module docs), hypotheses best first."""
+def stored_belief(belief: Belief) -> TrackingBelief:
+    """The stored form of a belief (module docs), hypotheses best first."""
     hyps = sorted(belief.hypotheses, key=lambda h: -h.weight)
-    return {
-        "v": FORMAT_VERSION,
-        "since": belief.since,
-        "updated": belief.updated,
-        "confidence": round(belief.confidence, 4),
-        "hypotheses": [
-            {
-                "relation": h.relation.value,
-                "of": h.ref,
-                "p": round(h.weight, 4),
-                "sigma": round(h.sigma, 4),
-                "carried": h.carried,
-                "position": point(h.mean),
-            }
-            for h in hyps
-        ],
-    }
-
-
-def lost_extra(belief: Belief, t: float, reason: LostReason, successor: str = "") -> dict[str, Any]:
-    """The JSON form of a belief that ended: the anchor is lost (``successor``: the new
-    anchor that appeared where it was believed to be, a candidate for a merge)."""
-    out: dict[str, Any] = {
-        "v": FORMAT_VERSION,
-        "since": belief.since,
-        "updated": t,
-        "confidence": round(belief.confidence, 4),
-        "lost": t,
-        "reason": reason.value,
-        "hypotheses": [],
-    }
-    if successor:
-        out["successor"] = successor
-    return out
-
-
-@dataclass(frozen=True, slots=True)
-class StoredHypothesis:
-    """A hypothesis as read back from ``extra["tracking"]`` (after a restart)."""
-
-    relation: Relation
-    ref: str
-    p: float
-    position: Vec3
-    sigma: float
-
-
-@dataclass(frozen=True, slots=True)
-class StoredBelief:
-    since: float
-    updated: float
-    confidence: float
-    hypotheses: tuple[StoredHypothesis, ...]
-    lost: bool
-    reason: str = ""  # of a lost belief: gone, forgotten, uncertain or replaced
-    successor: str = ""  # of a replaced one: the new anchor where it was believed to be
-
-
-def read_extra(raw: Any) -> StoredBelief | None:
-    """Parse ``extra["tracking"]``; ``None`` when absent, foreign or damaged."""
-    if not isinstance(raw, Mapping) or raw.get("v") != FORMAT_VERSION:
-        return None
-    try:
-        hyps = tuple(
-            StoredHypothesis(
-                Relation(h["relation"]),
-                str(h.get("of", "")),
-                float(h["p"]),
-                _vec(h["position"]),
-                float(h.get("sigma", 0.05)),
+    return TrackingBelief(
+        since=belief.since,
+        updated=belief.updated,
+        confidence=round(belief.confidence, _DIGITS),
+        hypotheses=tuple(
+            TrackingHypothesis(
+                relation=h.relation,
+                of=h.ref,
+                p=round(h.weight, _DIGITS),
+                sigma=round(h.sigma, _DIGITS),
+                carried=h.carried,
+                position=_rounded(h.mean),
             )
-            for h in raw.get("hypotheses", ())
-        )
-        return StoredBelief(
-            float(raw["since"]),
-            float(raw["updated"]),
-            float(raw.get("confidence", 1.0)),
-            hyps,
-            "lost" in raw,
-            str(raw.get("reason", "")) if "lost" in raw else "",
-            str(raw.get("successor", "")) if "lost" in raw else "",
-        )
-    except (KeyError, TypeError, ValueError):
-        return None
+            for h in hyps
+        ),
+    )
+
+
+def lost_belief(
+    belief: Belief, t: float, reason: LostReason, successor: str = ""
+) -> TrackingBelief:
+    """The stored form of a belief that ended at ``t``: the anchor is lost (``successor``:
+    the new anchor that appeared where it was believed to be, a candidate for a merge)."""
+    return TrackingBelief(
+        since=belief.since,
+        updated=t,
+        confidence=round(belief.confidence, _DIGITS),
+        lost=t,
+        reason=reason,
+        successor=successor,
+    )
 
 
 SUMMARY_HYPOTHESES: Final = 3
@@ -248,18 +181,15 @@ def tracking_summary(anchor: Anchor) -> dict[str, Any] | None:
         {"confidence": 0.97, "since": 1700000002.4, "reason": "",
          "hypotheses": [{"relation": "under", "of": "cup-2", "p": 0.71}, ...]}  (best 3)
     """
-    if anchor.state is AnchorState.OBSERVED:
-        return None
-    raw = anchor.extra.get(TRACKING_KEY)
-    stored = read_extra(raw)
-    if stored is None:
+    stored = anchor.tracking
+    if anchor.state is AnchorState.OBSERVED or stored is None:
         return None
     return {
         "confidence": stored.confidence,
         "since": stored.since,
-        "reason": stored.reason,
+        "reason": stored.reason.value if stored.reason is not None else "",
         "hypotheses": [
-            {"relation": h.relation.value, "of": h.ref, "p": h.p}
+            {"relation": h.relation.value, "of": h.of, "p": h.p}
             for h in stored.hypotheses[:SUMMARY_HYPOTHESES]
         ],
     }

@@ -30,8 +30,9 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from anchoring.anchor_state import TrackingBelief
 from anchoring.management import AnchorManager, MemorySpace
-from anchoring.management.tracking import TRACKING_KEY, Tracker
+from anchoring.management.tracking import Tracker
 from anchoring.matching.metrics import SequenceScores, sequence_scores
 from anchoring.matching.model import MatchModel
 from anchoring.model import AnchorState, Vec3
@@ -46,7 +47,7 @@ class AnchorSnapshot:
 
     state: AnchorState
     position: Vec3
-    tracking: dict[str, Any] | None
+    tracking: TrackingBelief | None
 
 
 @dataclass(frozen=True, slots=True, eq=False)
@@ -132,12 +133,7 @@ async def anchor_run(
             report = await manager.process(f.percepts, f.t)
             pairs = tuple((oid, o.symbol) for oid, o in zip(f.labels, report.outcomes, strict=True))
             anchors = {
-                a.symbol: AnchorSnapshot(
-                    a.state,
-                    a.position,
-                    dict(a.extra[TRACKING_KEY]) if TRACKING_KEY in a.extra else None,
-                )
-                for a in space.index
+                a.symbol: AnchorSnapshot(a.state, a.position, a.tracking) for a in space.index
             }
             truth = {t.object_id: t.position for t in f.truth}
             logs.append(
@@ -235,10 +231,10 @@ def check_apple(sc: TrackingScenario, logs: Sequence[FrameLog]) -> dict[str, Any
     return out
 
 
-def _hypothesis_p(tracking: dict[str, Any] | None, symbol: str) -> float:
-    if not tracking:
+def _hypothesis_p(tracking: TrackingBelief | None, symbol: str) -> float:
+    if tracking is None:
         return 0.0
-    return float(sum(h["p"] for h in tracking.get("hypotheses", ()) if h.get("of") == symbol))
+    return float(sum(h.p for h in tracking.hypotheses if h.of == symbol))
 
 
 def check_shell(sc: TrackingScenario, logs: Sequence[FrameLog]) -> dict[str, Any]:
@@ -256,10 +252,10 @@ def check_shell(sc: TrackingScenario, logs: Sequence[FrameLog]) -> dict[str, Any
     snap = frame.anchors.get(ball_symbol)
     answer = None
     source = "none"
-    if snap is not None and snap.tracking and snap.tracking.get("hypotheses"):
-        top = snap.tracking["hypotheses"][0]
-        if top.get("of") in cup_symbols.values():
-            answer, source = top["of"], "tracker"
+    if snap is not None and snap.tracking is not None and snap.tracking.hypotheses:
+        top = snap.tracking.hypotheses[0]
+        if top.of in cup_symbols.values():
+            answer, source = top.of, "tracker"
     if answer is None and snap is not None:
         # no belief: the cup nearest to where the ball is thought to be
         cups = [

@@ -9,6 +9,7 @@ from typing import Any
 
 from anchoring.sim.scenarios.library import Scenario
 from anchoring.sim.scenarios.unobserved import TrackingScenario
+from anchoring.tracking.belief import CONTACT
 from anchoring.tracking.evaluate import FrameLog, RunResult, _owners
 
 _CUP_COLORS = ("tab:blue", "tab:orange", "tab:green")
@@ -64,11 +65,11 @@ def plot_shell(sc: TrackingScenario, result: RunResult, path: Path) -> None:
     stacks["free"] = []
     for f in logs:
         a = f.anchors.get(ball_symbol)
-        hyps = (a.tracking or {}).get("hypotheses", []) if a is not None else []
+        hyps = a.tracking.hypotheses if a is not None and a.tracking is not None else ()
         row = dict.fromkeys(stacks, 0.0)
         for h in hyps:
-            cup = owners.get(h.get("of", ""))
-            row[cup if cup in cups and h["relation"] in ("under", "in") else "free"] += h["p"]
+            cup = owners.get(h.of)
+            row[cup if cup in cups and h.relation in CONTACT else "free"] += h.p
         for k, values in stacks.items():
             values.append(row[k])
     colors = [*_CUP_COLORS[: len(cups)], "lightgray"]

@@ -39,16 +39,15 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from anchoring.management.tracking import TRACKING_KEY, TrackEstimate, TrackFrame
+from anchoring.management.tracking import TrackEstimate, TrackFrame
 from anchoring.model import Anchor, AnchorState, Vec3
 from anchoring.tracking.belief import (
     Belief,
     Hypothesis,
     LostReason,
     Relation,
-    belief_extra,
-    lost_extra,
-    read_extra,
+    lost_belief,
+    stored_belief,
 )
 from anchoring.tracking.evidence import (
     CoverConfig,
@@ -335,23 +334,21 @@ class AnchorTracker:
     def _restore(
         self, anchor: Anchor, t: float, obs: ObservedSet, current: Mapping[str, Anchor]
     ) -> Belief | None:
-        """A belief read back from ``extra["tracking"]`` (the tracker restarted)."""
+        """A belief read back from ``anchor.tracking`` (the tracker restarted)."""
         if anchor.state is not AnchorState.TRACKED:
             return None
-        stored = read_extra(anchor.extra.get(TRACKING_KEY))
-        if stored is None or stored.lost or not stored.hypotheses:
+        stored = anchor.tracking
+        if stored is None or stored.is_lost or not stored.hypotheses:
             return None
         hyps = []
         for s in stored.hypotheses:
-            ref = obs.anchors.get(s.ref) or current.get(s.ref) if s.ref else None
+            ref = obs.anchors.get(s.of) or current.get(s.of) if s.of else None
             if s.relation in (Relation.UNDER, Relation.IN) and ref is not None:
                 # the offset to the reference as it was when the belief was stored
                 rx, ry = _position_at(ref, stored.updated)[:2]
                 base = (s.position[0] - rx, s.position[1] - ry, s.position[2])
                 rx, ry = ref.position[0], ref.position[1]
-                hyps.append(
-                    Hypothesis(s.relation, s.ref, s.p, base, t, s.sigma, ref_start=(rx, ry))
-                )
+                hyps.append(Hypothesis(s.relation, s.of, s.p, base, t, s.sigma, ref_start=(rx, ry)))
             else:
                 hyps.append(Hypothesis(Relation.AT, "", s.p, s.position, t, s.sigma))
         total = sum(h.weight for h in hyps) or 1.0
@@ -486,8 +483,8 @@ class AnchorTracker:
             kept += h.weight
         if kept <= 0.0:  # every explanation went away with a lost carrier
             b.confidence = 0.0
-            extra = lost_extra(b, t, LostReason.UNCERTAIN)
-            return TrackEstimate(b.symbol, AnchorState.LOST, b.origin, extra)
+            lost = lost_belief(b, t, LostReason.UNCERTAIN)
+            return TrackEstimate(b.symbol, AnchorState.LOST, b.origin, lost)
         b.confidence *= kept * math.exp(-dt / cfg.forget_tau_s)
         for h in b.hypotheses:
             h.weight /= kept
@@ -500,18 +497,18 @@ class AnchorTracker:
         b.updated = t
         successor = self._replaced_by(b)
         if successor:
-            extra = lost_extra(b, t, LostReason.REPLACED, successor)
-            return TrackEstimate(b.symbol, AnchorState.LOST, b.origin, extra)
+            lost = lost_belief(b, t, LostReason.REPLACED, successor)
+            return TrackEstimate(b.symbol, AnchorState.LOST, b.origin, lost)
         if b.confidence < cfg.lost_confidence:
             reason = LostReason.GONE if kept < 0.999 else LostReason.FORGOTTEN
-            return TrackEstimate(b.symbol, AnchorState.LOST, b.origin, lost_extra(b, t, reason))
+            return TrackEstimate(b.symbol, AnchorState.LOST, b.origin, lost_belief(b, t, reason))
         top = b.top
         if top.sigma > cfg.lost_sigma:
-            extra = lost_extra(b, t, LostReason.UNCERTAIN)
-            return TrackEstimate(b.symbol, AnchorState.LOST, b.origin, extra)
+            lost = lost_belief(b, t, LostReason.UNCERTAIN)
+            return TrackEstimate(b.symbol, AnchorState.LOST, b.origin, lost)
         if not self._changed(b):
             return None
-        return TrackEstimate(b.symbol, AnchorState.TRACKED, top.mean, belief_extra(b))
+        return TrackEstimate(b.symbol, AnchorState.TRACKED, top.mean, stored_belief(b))
 
     @staticmethod
     def _stayed(b: Belief, obs: ObservedSet, j: int) -> bool:

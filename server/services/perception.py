@@ -28,7 +28,12 @@ from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from typing import Any, Final
 
-from anchoring.errors import AnchoringError, InvalidAnchorError
+from anchoring.errors import (
+    AnchoringError,
+    DuplicateFrameError,
+    InvalidAnchorError,
+    PartitionLeaseError,
+)
 from anchoring.management import AnchorManager, FrameReport, ManagerConfig, Tracker
 from anchoring.matching.model import MatchModel
 from anchoring.perception.messages import MESSAGE_TYPE, TOPIC, PerceptMessage, decode_message
@@ -52,6 +57,8 @@ class PerceptionStats:
     invalid: int = 0
     failed: int = 0
     dropped: int = 0
+    duplicates: int = 0  # frames of a partition no newer than one anchored already
+    held: int = 0  # times a frame waited for another process's partition lease to end
     match_ms_total: float = 0.0
     write_ms_total: float = 0.0
     last_error: str = ""
@@ -80,7 +87,10 @@ class PerceptionService:
         tracker: Tracker | None = None,
         config: ManagerConfig | None = None,
         max_queue: int = 64,
+        lease_ttl_s: float = 5.0,
     ) -> None:
+        self.store = store
+        self.lease_ttl_s = lease_ttl_s
         self.manager = AnchorManager(store, model, config=config, tracker=tracker)
         self.stats = PerceptionStats()
         self._queue: deque[PerceptMessage] = deque()
@@ -131,7 +141,9 @@ class PerceptionService:
             StoreUnavailableError: the anchor store cannot be written.
         """
         t = message.stamp if message.stamp > 0 else time.time()
-        report = await self.manager.process(message.percepts, t)
+        if message.partition:
+            await self._hold_lease(message.partition)
+        report = await self.manager.process(message.percepts, t, partition=message.partition)
         s = self.stats
         s.frames += 1
         s.percepts += len(message.percepts)
@@ -142,12 +154,32 @@ class PerceptionService:
         s.last_frame_stamp = t
         return report
 
+    async def _hold_lease(self, partition: str) -> None:
+        """Take or renew this process's lease of ``partition`` when a third of it is left.
+
+        Raises:
+            PartitionLeaseError: another process holds the partition.
+        """
+        if not self.store.holds(partition, time.time() + self.lease_ttl_s / 3):
+            await self.store.take_lease(partition, self.lease_ttl_s)
+
     async def _run(self) -> None:
         while True:
             while self._queue:
                 message = self._queue.popleft()
                 try:
                     await self.anchor(message)
+                except DuplicateFrameError:
+                    self.stats.duplicates += 1  # re-sent after a take-over: anchored already
+                except PartitionLeaseError as exc:
+                    # Another process anchors this partition, or held it and died: keep the
+                    # frame until its lease runs out (the queue bound still applies).
+                    self.stats.held += 1
+                    self.stats.last_error = str(exc)
+                    self._queue.appendleft(message)
+                    lease = self.store.lease(message.partition)
+                    wait = lease.expires - time.time() if lease is not None else 0.0
+                    await asyncio.sleep(min(max(wait, 0.05), self.lease_ttl_s))
                 except AnchoringError as exc:
                     self.stats.failed += 1
                     self.stats.last_error = str(exc)
@@ -185,6 +217,8 @@ class PerceptionService:
             "invalid": s.invalid,
             "failed": s.failed,
             "dropped": s.dropped,
+            "duplicates": s.duplicates,
+            "held": s.held,
             "queued": len(self._queue),
             "match_ms_mean": s.match_ms_total / n,
             "write_ms_mean": s.write_ms_total / n,

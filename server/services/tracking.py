@@ -1,7 +1,7 @@
 """``/anchoring/where``: where an anchor is, or is believed to be (issue 7).
 
 The tracker (:class:`~anchoring.tracking.AnchorTracker`) runs inside percept anchoring (it is
-the manager's *track* hook) and stores its beliefs in ``anchor.extra["tracking"]``; this
+the manager's *track* hook) and stores its beliefs in ``anchor.tracking``; this
 service only reads the store's in-memory index, so it answers from any server process
 sharing the anchor space, and after a restart::
 
@@ -31,10 +31,9 @@ from collections.abc import Mapping
 from typing import Any, Final
 
 from anchoring.errors import AnchorNotFoundError
-from anchoring.management.tracking import TRACKING_KEY
 from anchoring.model import Anchor, AnchorState
 from anchoring.store import AnchorIndex, AnchorStore
-from anchoring.tracking import AnchorTracker, TrackerConfig, read_extra
+from anchoring.tracking import AnchorTracker, TrackerConfig
 from server.args import check_keys, req_str
 from server.rosbridge.hub import Hub
 from server.runtime import Runtime
@@ -64,8 +63,7 @@ def where_reply(anchor: Anchor, index: AnchorIndex) -> dict[str, Any]:
         "successor": "",
         "hypotheses": [],
     }
-    raw = anchor.extra.get(TRACKING_KEY)
-    stored = read_extra(raw)
+    stored = anchor.tracking
     if anchor.state is AnchorState.OBSERVED or stored is None:
         if anchor.state is AnchorState.OBSERVED:
             reply["hypotheses"] = [
@@ -81,21 +79,28 @@ def where_reply(anchor: Anchor, index: AnchorIndex) -> dict[str, Any]:
         elif anchor.state is AnchorState.LOST:
             reply["confidence"] = 0.0
         return reply
-    assert isinstance(raw, Mapping)  # read_extra parsed it
     reply["since"] = stored.since
     reply["confidence"] = stored.confidence
-    if stored.lost:
-        reply["reason"] = stored.reason
+    if stored.is_lost:
+        reply["reason"] = stored.reason.value if stored.reason is not None else ""
         reply["successor"] = stored.successor
         return reply
     hypotheses = []
-    for h in raw.get("hypotheses", ()):
-        entry = dict(h)
-        other = index.get(h.get("of", "")) if h.get("of") else None
-        entry["of_class"] = other.category if other is not None else ""
-        entry["of_color"] = other.color if other is not None else ""
-        entry["of_state"] = other.state.value if other is not None else ""
-        hypotheses.append(entry)
+    for h in stored.hypotheses:
+        other = index.get(h.of) if h.of else None
+        hypotheses.append(
+            {
+                "relation": h.relation.value,
+                "of": h.of,
+                "p": h.p,
+                "sigma": h.sigma,
+                "carried": h.carried,
+                "position": point(h.position),
+                "of_class": other.category if other is not None else "",
+                "of_color": other.color if other is not None else "",
+                "of_state": other.state.value if other is not None else "",
+            }
+        )
     reply["hypotheses"] = hypotheses
     return reply
 

@@ -141,7 +141,8 @@ def test_the_ball_under_a_cup_is_tracked_with_it_and_found_again_when_revealed(
     )
     detail = call(client, "/anchoring/get", {"symbol": ball, "history_limit": 200})["anchor"]
     assert detail["state"] == "tracked"
-    assert detail["extra"]["tracking"]["hypotheses"][0]["of"] == cup
+    assert detail["tracking"]["hypotheses"][0]["of"] == cup
+    assert detail["extra"] == {}  # anchoring's state is not the user's free-form data
     assert "tracked" in {h["state"] for h in detail["history"]}
     tracked = [
         m["anchor"]
@@ -180,7 +181,9 @@ def test_the_ball_under_a_cup_is_tracked_with_it_and_found_again_when_revealed(
     assert where["state"] == "observed"
     assert [h["relation"] for h in where["hypotheses"]] == ["seen"]
     assert anchor_of(feed, after, sc.role("ball")) == ball
-    assert "tracking" not in call(client, "/anchoring/get", {"symbol": ball})["anchor"]["extra"]
+    again = call(client, "/anchoring/get", {"symbol": ball})["anchor"]
+    assert again["tracking"] is None
+    assert again["extra"] == {}
 
 
 @pytest.mark.parametrize(

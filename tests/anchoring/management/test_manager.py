@@ -7,9 +7,9 @@ from collections.abc import Callable, Sequence
 import numpy as np
 import pytest
 
+from anchoring.anchor_state import Relation, TrackingBelief, TrackingHypothesis
 from anchoring.errors import AnchorNotFoundError
 from anchoring.management import (
-    TRACKING_KEY,
     Action,
     AnchorManager,
     Level,
@@ -192,14 +192,9 @@ class ScriptedTracker:
                 out.append(TrackEstimate(a.symbol, AnchorState.LOST))
                 continue
             x, y, z = a.position
-            out.append(
-                TrackEstimate(
-                    a.symbol,
-                    AnchorState.TRACKED,
-                    (x + 0.01, y, z),
-                    {"hypotheses": [{"relation": "behind", "of": "box-1", "p": 0.7}]},
-                )
-            )
+            behind = TrackingHypothesis(Relation.BEHIND, "box-1", 0.7, 0.02, False, (x, y, z))
+            belief = TrackingBelief(a.last_seen, frame.t, 0.9, (behind,))
+            out.append(TrackEstimate(a.symbol, AnchorState.TRACKED, (x + 0.01, y, z), belief))
         return out
 
 
@@ -233,12 +228,16 @@ async def test_unperceived_anchors_are_tracked_through_the_hook(
     assert tracked is not None
     assert tracked.state is AnchorState.TRACKED
     assert tracked.position == pytest.approx((0.02, 0.0, 0.8))
-    assert tracked.extra[TRACKING_KEY]["hypotheses"][0]["of"] == "box-1"
+    assert tracked.tracking is not None
+    assert tracked.tracking.hypotheses[0].of == "box-1"
+    assert not tracked.extra
     assert tracked.last_seen == t0
     assert tracked.history[-1].state is AnchorState.TRACKED
     assert len(writes.calls) == 3  # tracked updates go in the frame's one write
     stored = await store.fetch(apple)
     assert stored.state is AnchorState.TRACKED
+    assert stored.tracking == tracked.tracking
+    assert stored.matching == tracked.matching is not None
     # seen again next to the tracked position: re-acquired, beliefs cleared
     report = await manager.process(
         [
@@ -251,7 +250,7 @@ async def test_unperceived_anchors_are_tracked_through_the_hook(
     back = store.index.get(apple)
     assert back is not None
     assert back.state is AnchorState.OBSERVED
-    assert TRACKING_KEY not in back.extra
+    assert back.tracking is None
 
 
 async def test_lost_anchors_leave_the_active_set(percept: P) -> None:

@@ -7,7 +7,8 @@ from collections.abc import Callable
 import numpy as np
 import pytest
 
-from anchoring.management import MATCHING_KEY, MatchIndex, MatchState, acquire, reacquire
+from anchoring.management import MatchIndex, MatchState, acquire, reacquire
+from anchoring.management.state import anchor_classes
 from anchoring.model import AnchorState, ChangeKind, Description
 from anchoring.perception.percept import PerceptAttributes
 from anchoring.store import AnchorChange
@@ -61,13 +62,30 @@ def test_reacquire_appends_history_and_accumulates_static_attributes(
     assert a.color_histogram.sum() == pytest.approx(1.0)
 
 
-def test_match_state_survives_the_document_form(percept: Callable[..., PerceptAttributes]) -> None:
+def test_match_state_is_a_typed_field(percept: Callable[..., PerceptAttributes]) -> None:
     a = acquire("cup-1", percept("cup"), 0.0, color="blue", size="small", history_limit=3)
-    raw = a.extra[MATCHING_KEY]
-    assert all(isinstance(e, dict) for e in raw["classes"])  # no nested arrays (FerretDB)
-    assert MatchState.of(a) == MatchState.of(a.replace(extra={MATCHING_KEY: dict(raw)}))
-    foreign = a.replace(extra={MATCHING_KEY: {"classes": "garbage"}}, class_probability=0.4)
-    assert MatchState.of(foreign).classes == {"cup": 0.4}
+    assert a.matching is not None
+    assert not a.extra  # the user's, not anchoring's
+    assert MatchState.of(a) is a.matching
+    assert anchor_classes(a) == a.matching.classes
+    b = reacquire(a, percept("cup"), 1.0, color="red", size="small", history_limit=3)
+    assert b.matching is not None
+    assert b.matching.n == 2
+    assert b.matching.colors == {"blue": 0.9, "red": 1.0}
+
+
+def test_an_anchor_without_match_state_falls_back_to_its_model_fields(
+    percept: Callable[..., PerceptAttributes],
+) -> None:
+    a = acquire("cup-1", percept("cup"), 0.0, color="blue", size="small", history_limit=3)
+    imported = a.replace(matching=None, class_probability=0.4)
+    assert MatchState.of(imported) == MatchState(
+        1, {"cup": 0.4}, {"cup": a.synset}, {"blue": 1.0}, {"small": 1.0}
+    )
+    assert anchor_classes(imported) == {"cup": 0.4}
+    again = reacquire(imported, percept("cup"), 1.0, color="blue", size="small", history_limit=3)
+    assert again.matching is not None
+    assert again.matching.n == 2
 
 
 @pytest.fixture

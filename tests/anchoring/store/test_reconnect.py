@@ -56,9 +56,9 @@ async def test_a_write_waits_out_a_short_outage(
     ferretdb: EmbeddedFerretDB, make_anchor: Callable[..., Anchor]
 ) -> None:
     async with AnchorStore(config(ferretdb, deadline=30.0)) as store:
-        await store.create(make_anchor("plate-1"))
+        plate = await store.create(make_anchor("plate-1"))
         ferretdb.kill()
-        pending = asyncio.create_task(store.update(make_anchor("plate-1", color="blue")))
+        pending = asyncio.create_task(store.update(plate.replace(color="blue")))
         # The write is retrying against the dead server; bring the server back.
         await asyncio.to_thread(ferretdb.start)
         await pending

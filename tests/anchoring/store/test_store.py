@@ -9,8 +9,8 @@ import pytest
 
 from anchoring.errors import AnchorNotFoundError, DuplicateSymbolError, InvalidAnchorError
 from anchoring.model import Anchor, ChangeKind, Observation
-from anchoring.store import ANCHORS, AnchorChange, AnchorQuery, AnchorStore, StoreConfig, WriteBatch
-from anchoring.store.journal import JOURNAL
+from anchoring.store import AnchorChange, AnchorQuery, AnchorStore, StoreConfig, WriteBatch
+from anchoring.store.mongo_log import LOG
 
 pytestmark = pytest.mark.anyio
 
@@ -37,14 +37,8 @@ async def test_create_reload_round_trip(
 
 
 async def test_indexes_exist(store: AnchorStore) -> None:
-    indexes = {i["name"]: i async for i in await store.db[ANCHORS].list_indexes()}
-    assert indexes["symbol"].get("unique") is True
-    assert list(indexes["description"]["key"]) == [
-        "description.class",
-        "description.color",
-        "description.size",
-    ]
-    assert list(indexes["hypernyms"]["key"]) == ["hypernyms"]
+    indexes = {i["name"]: i async for i in await store.db[LOG].list_indexes()}
+    assert list(indexes["symbols"]["key"]) == ["symbols"]
 
 
 async def test_symbols_are_unique_across_restarts(
@@ -97,13 +91,12 @@ async def test_history_is_bounded_and_ordered(
     mongo_uri: str, database_name: str, make_anchor: Callable[..., Anchor]
 ) -> None:
     async with AnchorStore(StoreConfig(mongo_uri, database=database_name, history_limit=5)) as st:
-        anchor = make_anchor("ball-1", t=100.0)
-        await st.create(anchor)
+        anchor = await st.create(make_anchor("ball-1", t=100.0))
         for step in range(1, 12):
             anchor = anchor.observe(
                 Observation(100.0 + step, (float(step), 0.0, 0.0)), history_limit=1000
             )
-            await st.update(anchor)
+            anchor = await st.update(anchor)
         stored = st.index.get("ball-1")
         assert stored is not None
         assert [o.t for o in stored.history] == [107.0, 108.0, 109.0, 110.0, 111.0]
@@ -150,14 +143,12 @@ async def test_set_hypernyms_updates_every_anchor_of_a_synset(
             "milk-2",
             "milk-3",
         ]
-    # The multikey field is queryable in MongoDB itself: in the snapshots of anchors created
-    # with it, and in the journal for anchors that got it later.
+    # The field is queryable in MongoDB itself, in the commits that wrote it.
     await store.create(make_anchor("milk-4", synset="milk.n.01", hypernyms=path))
-    assert await store.db[ANCHORS].count_documents({"hypernyms": "dairy_product.n.01"}) == 1
-    assert await store.db[JOURNAL].count_documents({"doc.hypernyms": "dairy_product.n.01"}) == 3
+    assert await store.db[LOG].count_documents({"ops.doc.hypernyms": "dairy_product.n.01"}) == 2
 
 
-async def test_updates_go_to_the_journal_and_compaction_keeps_the_state(
+async def test_every_change_is_one_commit_and_compaction_keeps_the_state(
     mongo_uri: str, database_name: str, make_anchor: Callable[..., Anchor]
 ) -> None:
     config = StoreConfig(mongo_uri, database=database_name, compact_after=10**9)
@@ -167,35 +158,32 @@ async def test_updates_go_to_the_journal_and_compaction_keeps_the_state(
         for step in range(2, 7):
             await st.update(st.index.get("cup-1").replace(last_seen=float(step)))  # type: ignore[union-attr]
         await st.delete("cup-2")
-        snapshot = await st.db[ANCHORS].find_one({"_id": "cup-1"})
-        assert snapshot is not None
-        assert snapshot["last_seen"].timestamp() == 1.0  # never rewritten
-        assert await st.db[JOURNAL].count_documents({}) == 6
-        deleted = await st.compact()
-        # 4 superseded puts of cup-1 and the snapshot of the deleted cup-2.
-        assert deleted == 5
-        assert await st.db[JOURNAL].count_documents({}) == 2
+        assert await st.db[LOG].count_documents({}) == 8
+        assert st.revision == 8
+        deleted = await st.compact(retention_s=0.0)
+        # cup-1's create and 4 superseded puts, and cup-2's create (its delete is kept).
+        assert deleted == 6
+        assert await st.db[LOG].count_documents({}) == 2
     async with AnchorStore(config) as again:
         assert [a.symbol for a in again.index] == ["cup-1"]
         assert again.index.get("cup-1").last_seen == 6.0  # type: ignore[union-attr]
+        assert again.revision == 8
         assert await again.allocate_symbol("cup") == "cup-3"
-        assert await again.compact() == 0
+        assert await again.compact(retention_s=0.0) == 0
 
 
 async def test_compaction_runs_by_itself(
     mongo_uri: str, database_name: str, make_anchor: Callable[..., Anchor]
 ) -> None:
-    config = StoreConfig(mongo_uri, database=database_name, compact_after=5)
+    config = StoreConfig(mongo_uri, database=database_name, compact_after=5, retention_s=0.0)
     async with AnchorStore(config) as st:
-        anchor = make_anchor("ball-1", t=0.0)
-        await st.create(anchor)
+        anchor = await st.create(make_anchor("ball-1", t=0.0))
         for step in range(1, 8):
-            anchor = anchor.replace(last_seen=float(step))
-            await st.update(anchor)
-    # close() waited for the compaction that the fifth superseded entry started.
+            anchor = await st.update(anchor.replace(last_seen=float(step)))
+    # close() waited for the compaction that the fifth superseded commit started.
     async with AnchorStore(config) as again:
-        remaining = await again.db[JOURNAL].count_documents({"symbol": "ball-1"})
-        assert remaining < 7
+        remaining = await again.db[LOG].count_documents({"symbols": "ball-1"})
+        assert remaining < 8
         assert again.index.get("ball-1").last_seen == 7.0  # type: ignore[union-attr]
 
 

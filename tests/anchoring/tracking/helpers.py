@@ -2,12 +2,12 @@
 
 from __future__ import annotations
 
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 
 from anchoring.management.tracking import TrackEstimate, TrackFrame
 from anchoring.model import Anchor, AnchorState, Observation, Vec3
-from anchoring.tracking import AnchorTracker
+from anchoring.tracking import AnchorTracker, TrackingBelief, TrackingHypothesis
 
 T0 = 1_700_000_000.0
 DT = 0.1  # 10 frames/s
@@ -47,8 +47,8 @@ class Scene:
             a = self.anchors[symbol]
             obs = Observation(self.t, position, AnchorState.OBSERVED, a.extent)
             a = a.observe(obs, history_limit=64)
-            if a.extra.get("tracking"):
-                a = a.replace(extra={})
+            if a.tracking is not None:
+                a = a.replace(tracking=None)
             self.anchors[symbol] = observed[symbol] = a
         for symbol, (color, extent, position) in (new or {}).items():
             self.anchors[symbol] = observed[symbol] = make_anchor(
@@ -67,7 +67,7 @@ class Scene:
             a = self.anchors[est.symbol]
             position = est.position if est.position is not None else a.position
             obs = Observation(self.t, position, est.state, None)
-            a = a.observe(obs, history_limit=64).replace(extra={"tracking": dict(est.extra)})
+            a = a.observe(obs, history_limit=64, tracking=est.belief)
             self.anchors[est.symbol] = a
         return {e.symbol: e for e in estimates}
 
@@ -79,8 +79,10 @@ class Scene:
     def state(self, symbol: str) -> AnchorState:
         return self.anchors[symbol].state
 
-    def tracking(self, symbol: str) -> dict[str, object]:
-        return dict(self.anchors[symbol].extra.get("tracking", {}))
+    def tracking(self, symbol: str) -> TrackingBelief:
+        belief = self.anchors[symbol].tracking
+        assert belief is not None, f"{symbol} has no tracking belief"
+        return belief
 
 
 def make_anchor(
@@ -117,7 +119,5 @@ def make_anchor(
     )
 
 
-def hypotheses(scene: Scene, symbol: str) -> Sequence[dict[str, object]]:
-    value = scene.tracking(symbol).get("hypotheses", [])
-    assert isinstance(value, list)
-    return value
+def hypotheses(scene: Scene, symbol: str) -> tuple[TrackingHypothesis, ...]:
+    return scene.tracking(symbol).hypotheses

@@ -1,4 +1,4 @@
-"""The relational tracker on hand-made frames: containment, carrying, occlusion, loss, JSON."""
+"""The relational tracker on hand-made frames: containment, carrying, occlusion, loss, storing."""
 
 from __future__ import annotations
 
@@ -8,7 +8,8 @@ from typing import Any
 import pytest
 
 from anchoring.model import AnchorState, Vec3
-from anchoring.tracking import AnchorTracker, TrackerConfig, belief_extra, read_extra
+from anchoring.store.codec import decode_tracking, encode_tracking
+from anchoring.tracking import AnchorTracker, TrackerConfig, stored_belief
 from tests.anchoring.tracking.helpers import (
     BALL,
     CUP,
@@ -35,16 +36,16 @@ def test_a_ball_under_a_cup_moves_with_the_cup(scene: Scene) -> None:
     _ball_under_cup(scene)
     assert scene.state("ball-1") is AnchorState.TRACKED
     first = hypotheses(scene, "ball-1")
-    assert next((h["relation"], h["of"]) for h in first) == ("under", "cup-1")
+    assert next((h.relation, h.of) for h in first) == ("under", "cup-1")
     assert len(first) == 2  # or it stayed where it was, hidden by the cup
-    assert sum(float(h["p"]) for h in first) == pytest.approx(1.0, abs=1e-3)  # type: ignore[arg-type]
+    assert sum(h.p for h in first) == pytest.approx(1.0, abs=1e-3)
     scene.run(
         20,
         lambda k: {"cup-1": on_table(0.02 * (k + 1), 0, CUP), "mug-1": on_table(0.35, 0.05, MUG)},
     )
     best = hypotheses(scene, "ball-1")[0]
-    assert (best["relation"], best["of"], best["carried"]) == ("under", "cup-1", True)
-    assert float(best["p"]) > 0.9  # type: ignore[arg-type]
+    assert (best.relation, best.of, best.carried) == ("under", "cup-1", True)
+    assert best.p > 0.9
     ball = scene.anchors["ball-1"]
     assert ball.state is AnchorState.TRACKED
     assert ball.position[0] == pytest.approx(0.40, abs=0.01)
@@ -87,14 +88,14 @@ def test_an_unseen_object_is_lost_only_where_it_should_have_been_seen(
     mug = scene.anchors["mug-1"]
     assert (mug.state is AnchorState.LOST) is lost
     if lost:
-        assert scene.tracking("mug-1")["reason"] == "gone"
+        assert scene.tracking("mug-1").reason == "gone"
         assert mug.position == on_table(0, 0, MUG)  # where it was last seen
         lost_at = next(
             k for k, frame in enumerate(scene.log) for e in frame if e.state is AnchorState.LOST
         )
         assert lost_at < 40  # within 4 s, not tracked forever
     else:
-        assert hypotheses(scene, "mug-1")[0]["relation"] == "at"
+        assert hypotheses(scene, "mug-1")[0].relation == "at"
 
 
 def test_what_a_hand_carries_out_of_view_ends_lost(scene: Scene) -> None:
@@ -107,7 +108,7 @@ def test_what_a_hand_carries_out_of_view_ends_lost(scene: Scene) -> None:
     # the hand carries it towards the camera, then leaves the view
     for k in range(1, 6):
         scene.frame({"hand-1": on_table(0, -0.05 * k, HAND), "mug-1": on_table(0.3, 0.1, MUG)})
-    assert hypotheses(scene, "apple-1")[0]["of"] == "hand-1"
+    assert hypotheses(scene, "apple-1")[0].of == "hand-1"
     assert scene.anchors["apple-1"].position[1] == pytest.approx(-0.25, abs=0.02)
     scene.run(20, lambda k: {"mug-1": on_table(0.3, 0.1, MUG)})
     assert scene.state("hand-1") is AnchorState.LOST
@@ -134,7 +135,7 @@ def test_only_an_object_that_came_in_front_hides_it(
     assert (scene.state("mug-1") is AnchorState.TRACKED) is tracked
     if tracked:
         best = hypotheses(scene, "mug-1")[0]
-        assert (best["relation"], best["of"]) == ("behind", "packet-1")
+        assert (best.relation, best.of) == ("behind", "packet-1")
 
 
 def test_two_look_alike_cups_passing_close_share_the_belief(scene: Scene) -> None:
@@ -149,7 +150,7 @@ def test_two_look_alike_cups_passing_close_share_the_belief(scene: Scene) -> Non
                 "mug-1": on_table(0.35, 0.3, MUG),
             }
         )
-    weights = {h["of"]: float(h["p"]) for h in hypotheses(scene, "ball-1")}  # type: ignore[arg-type]
+    weights = {h.of: h.p for h in hypotheses(scene, "ball-1")}
     assert max(weights, key=weights.__getitem__) == "cup-1"
     assert weights.get("cup-2", 0.0) > 0.005
 
@@ -165,7 +166,7 @@ def test_a_cup_that_reappears_under_a_new_symbol_keeps_the_ball(scene: Scene) ->
     for k in range(7, 12):
         scene.frame({"cup-9": on_table(0.03 * k, 0, CUP), "mug-1": on_table(0.35, 0.3, MUG)})
     best = hypotheses(scene, "ball-1")[0]
-    assert best["of"] == "cup-9"
+    assert best.of == "cup-9"
     assert scene.anchors["ball-1"].position[0] == pytest.approx(0.33, abs=0.02)
 
 
@@ -175,8 +176,8 @@ def test_a_new_look_alike_where_it_was_believed_to_be_replaces_it(scene: Scene) 
     assert scene.state("mug-1") is AnchorState.TRACKED
     scene.frame({}, new={"mug-2": ("blue", MUG, on_table(0.01, 0, MUG))})
     assert scene.state("mug-1") is AnchorState.LOST
-    assert scene.tracking("mug-1")["reason"] == "replaced"
-    assert scene.tracking("mug-1")["successor"] == "mug-2"
+    assert scene.tracking("mug-1").reason == "replaced"
+    assert scene.tracking("mug-1").successor == "mug-2"
 
 
 def test_a_restarted_tracker_reads_its_beliefs_back(scene: Scene) -> None:
@@ -184,7 +185,7 @@ def test_a_restarted_tracker_reads_its_beliefs_back(scene: Scene) -> None:
     scene.run(
         5, lambda k: {"cup-1": on_table(0.02 * (k + 1), 0, CUP), "mug-1": on_table(0.35, 0.05, MUG)}
     )
-    before = {(h["relation"], h["of"]) for h in hypotheses(scene, "ball-1")}
+    before = {(h.relation, h.of) for h in hypotheses(scene, "ball-1")}
     restarted = Scene(AnchorTracker(), dict(scene.anchors), scene.t)
     restarted.run(
         5,
@@ -194,9 +195,9 @@ def test_a_restarted_tracker_reads_its_beliefs_back(scene: Scene) -> None:
         },
     )
     after = hypotheses(restarted, "ball-1")
-    assert (after[0]["relation"], after[0]["of"]) in before
+    assert (after[0].relation, after[0].of) in before
     assert restarted.anchors["ball-1"].position[0] == pytest.approx(0.22, abs=0.02)
-    assert restarted.tracking("ball-1")["since"] == scene.tracking("ball-1")["since"]
+    assert restarted.tracking("ball-1").since == scene.tracking("ball-1").since
 
 
 def _nested_arrays(value: Any) -> bool:
@@ -218,30 +219,16 @@ def _dotted_keys(value: Any) -> bool:
 def test_the_stored_belief_is_valid_for_ferretdb_and_reads_back(scene: Scene) -> None:
     _ball_under_cup(scene)
     belief = scene.tracker.beliefs()["ball-1"]
-    extra = belief_extra(belief)
-    assert not _nested_arrays(extra)
-    assert not _dotted_keys(extra)
-    stored = read_extra(extra)
-    assert stored is not None
-    assert [(h.relation.value, h.ref) for h in stored.hypotheses] == [
-        (h["relation"], h["of"]) for h in extra["hypotheses"]
+    stored = stored_belief(belief)
+    assert stored == scene.tracking("ball-1")  # what the estimate carried
+    assert [(h.relation, h.of) for h in stored.hypotheses] == [
+        (h.relation, h.ref) for h in sorted(belief.hypotheses, key=lambda h: -h.weight)
     ]
     assert math.isclose(sum(h.p for h in stored.hypotheses), 1.0, abs_tol=1e-3)
-
-
-@pytest.mark.parametrize(
-    "raw",
-    [
-        None,
-        "under the cup",
-        {"v": 99, "since": 1.0, "updated": 1.0, "hypotheses": []},
-        {"v": 1, "updated": 1.0, "hypotheses": []},
-        {"v": 1, "since": 1.0, "updated": 1.0, "hypotheses": [{"relation": "inside", "p": 1}]},
-        {"v": 1, "since": 1.0, "updated": 1.0, "hypotheses": [{"relation": "at", "p": 1}]},
-    ],
-)
-def test_a_foreign_or_damaged_belief_is_ignored(raw: Any) -> None:
-    assert read_extra(raw) is None
+    doc = encode_tracking(stored)
+    assert not _nested_arrays(doc)
+    assert not _dotted_keys(doc)
+    assert decode_tracking(doc) == stored
 
 
 @pytest.mark.parametrize(
@@ -250,7 +237,7 @@ def test_a_foreign_or_damaged_belief_is_ignored(raw: Any) -> None:
 )
 def test_impossible_settings_are_refused(changes: dict[str, float]) -> None:
     with pytest.raises(ValueError, match="must be"):
-        TrackerConfig(**changes)  # type: ignore[arg-type]
+        TrackerConfig(**changes)
 
 
 def test_an_anchor_not_seen_for_long_is_left_as_it_is(scene: Scene) -> None:

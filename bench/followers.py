@@ -1,0 +1,294 @@
+"""Several processes on one database: database writes per frame, and how soon a commit is
+seen by the other processes (issue 10).
+
+``python -m bench.followers [--frames 300] [--before REV]``
+
+1. **Writes per frame.** A stream of frames (10 objects re-perceived with noise; every 10th
+   frame one new object) is anchored by an :class:`AnchorManager` on an
+   :class:`AnchorStore` with the semantic layer attached, as in the server. Every command the
+   driver sends is counted (pymongo command monitoring). With ``--before REV`` the same
+   stream also runs on the code of revision ``REV`` (a ``git worktree`` under ``var/``), in
+   the same run, on a fresh database of the same FerretDB.
+2. **Visibility delay.** One writer process commits frames at ~30 a second; two follower
+   processes record, for every commit, the time from the commit to their listener hearing
+   it (same machine, same clock). Reported: p50 / p99 / max per follower.
+"""
+
+from __future__ import annotations
+
+import argparse
+import asyncio
+import json
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from collections import Counter
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+CATEGORIES = [
+    ("coffee_mug", "coffee_mug.n.01"),
+    ("apple", "apple.n.01"),
+    ("banana", "banana.n.02"),
+    ("orange", "orange.n.01"),
+    ("water_bottle", "water_bottle.n.01"),
+    ("lemon", "lemon.n.01"),
+]
+
+
+def percept(i: int, rng: np.random.Generator) -> Any:
+    from anchoring.model import COLOR_HIST_BINS, FSUM_SHAPE
+    from anchoring.perception.percept import Classification, PerceptAttributes
+
+    category, synset = CATEGORIES[i % len(CATEGORIES)]
+    hist = np.full(COLOR_HIST_BINS, 1e-4, np.float32)
+    hist[(3 * i) % 16, 3, 3] = 1.0
+    hist /= hist.sum()
+    position = (0.3 * (i % 10) + rng.normal(0, 0.003), 0.4 * (i // 10), 0.8)
+    cls = Classification(category, synset, 0.9)
+    return PerceptAttributes(
+        position,
+        (0.08, 0.08, 0.1),
+        hist,
+        np.full(FSUM_SHAPE, 0.3, np.float32),
+        category,
+        synset,
+        0.9,
+        (cls,),
+        None,
+        None,
+        "table",
+    )
+
+
+async def count_writes(uri: str, database: str, frames: int) -> dict[str, float]:
+    """Anchor the frame stream; return commands and documents written per frame."""
+    from pymongo import monitoring
+
+    from anchoring.management import AnchorManager
+    from anchoring.store import AnchorStore, StoreConfig
+    from semantic.layer import SemanticLayer
+
+    counts: Counter[str] = Counter()
+    docs: Counter[str] = Counter()
+
+    class Listener(monitoring.CommandListener):
+        def started(self, event: monitoring.CommandStartedEvent) -> None:
+            name = event.command_name
+            if name in ("insert", "update", "delete", "findAndModify"):
+                counts[name] += 1
+                key = {"insert": "documents", "update": "updates", "delete": "deletes"}.get(name)
+                docs[name] += len(event.command.get(key, ())) if key else 1
+
+        def succeeded(self, event: monitoring.CommandSucceededEvent) -> None:
+            pass
+
+        def failed(self, event: monitoring.CommandFailedEvent) -> None:
+            pass
+
+    monitoring.register(Listener())
+    rng = np.random.default_rng(0)
+    async with AnchorStore(StoreConfig(uri, database=database)) as store:
+        layer = SemanticLayer(store)
+        await layer.start()
+        manager = AnchorManager(store)
+        objects = 10
+        t = 1_700_000_000.0
+        await manager.process([percept(i, rng) for i in range(objects)], t)
+        await layer.flush()
+        counts.clear()
+        docs.clear()
+        for frame in range(frames):
+            if frame % 10 == 9:
+                objects += 1
+            t += 0.1
+            await manager.process([percept(i, rng) for i in range(objects)], t)
+        await layer.flush()
+        await layer.close()
+    return {
+        "commands": sum(counts.values()) / frames,
+        "documents": sum(docs.values()) / frames,
+        "new_per_frame": 0.1,
+    }
+
+
+async def writer(uri: str, database: str, frames: int) -> None:
+    from anchoring.management import AnchorManager
+    from anchoring.store import AnchorStore, StoreConfig
+
+    rng = np.random.default_rng(1)
+    async with AnchorStore(StoreConfig(uri, database=database, origin="writer")) as store:
+        manager = AnchorManager(store)
+        print(json.dumps({"ready": store.revision}), flush=True)
+        sys.stdin.readline()
+        t = time.time()
+        for _ in range(frames):
+            start = time.monotonic()
+            t += 1 / 30
+            await manager.process([percept(i, rng) for i in range(10)], t)
+            await asyncio.sleep(max(0.0, 1 / 30 - (time.monotonic() - start)))
+        print(json.dumps({"done": store.revision}), flush=True)
+
+
+async def follower(uri: str, database: str, poll_s: float) -> None:
+    from anchoring.store import AnchorChange, AnchorStore, StoreConfig
+
+    delays: list[float] = []
+    seen: set[float] = set()
+    moved = asyncio.Event()
+
+    def heard(changes: Any) -> None:
+        now = time.time()
+        first: AnchorChange = changes[0]
+        if first.t not in seen:  # one delay per commit
+            seen.add(first.t)
+            delays.append(now - first.t)
+        moved.set()
+
+    config = StoreConfig(uri, database=database, follow_poll_s=poll_s)
+    async with AnchorStore(config) as store:
+        store.add_listener(heard)
+        print(json.dumps({"ready": store.revision}), flush=True)
+        head = int(await asyncio.to_thread(sys.stdin.readline))
+        while store.revision < head:
+            moved.clear()
+            await asyncio.wait_for(moved.wait(), timeout=30.0)
+        print(json.dumps({"delays": delays, "following": store.following}), flush=True)
+
+
+def spawn(*args: str) -> subprocess.Popen[str]:
+    return subprocess.Popen(
+        [sys.executable, "-m", "bench.followers", *args],
+        stdin=subprocess.PIPE,
+        stdout=subprocess.PIPE,
+        text=True,
+        cwd=ROOT,
+    )
+
+
+def read(process: subprocess.Popen[str]) -> dict[str, Any]:
+    assert process.stdout is not None
+    message: dict[str, Any] = json.loads(process.stdout.readline())
+    return message
+
+
+def send(process: subprocess.Popen[str], text: str) -> None:
+    assert process.stdin is not None
+    process.stdin.write(text + "\n")
+    process.stdin.flush()
+
+
+def visibility(uri: str, frames: int, poll_s: float) -> list[dict[str, float]]:
+    database = f"followers_{os.getpid()}"
+    w = spawn("writer", uri, database, str(frames))
+    read(w)
+    followers = [spawn("follower", uri, database, str(poll_s)) for _ in range(2)]
+    for f in followers:
+        read(f)
+    send(w, "go")
+    head = read(w)["done"]
+    rows = []
+    for f in followers:
+        send(f, str(head))
+        delays = np.array(read(f)["delays"]) * 1000
+        rows.append(
+            {
+                "commits": len(delays),
+                "p50": float(np.percentile(delays, 50)),
+                "p99": float(np.percentile(delays, 99)),
+                "max": float(delays.max()),
+            }
+        )
+    for p in (w, *followers):
+        p.wait(timeout=60)
+    return rows
+
+
+def writes_before(rev: str, uri: str, frames: int) -> dict[str, float]:
+    """Run the frame stream on the code of ``rev`` (a worktree under var/)."""
+    tree = ROOT / "var" / f"worktree-{rev}"
+    if not tree.exists():
+        subprocess.run(["git", "worktree", "add", "--detach", str(tree), rev], check=True, cwd=ROOT)
+    env = {**os.environ, "PYTHONPATH": str(tree)}
+    script = (
+        "import asyncio, json, sys; sys.path.insert(0, sys.argv[1]); "
+        "import importlib.util as u; "
+        f"spec = u.spec_from_file_location('fb', {str(Path(__file__))!r}); "
+        "m = u.module_from_spec(spec); spec.loader.exec_module(m); "
+        "print(json.dumps(asyncio.run(m.count_writes(sys.argv[2], sys.argv[3], int(sys.argv[4])))))"
+    )
+    out = subprocess.run(
+        [sys.executable, "-c", script, str(tree), uri, f"before_{os.getpid()}", str(frames)],
+        env=env,
+        capture_output=True,
+        text=True,
+        check=True,
+        cwd=tree,
+    )
+    result: dict[str, float] = json.loads(out.stdout.strip().splitlines()[-1])
+    return result
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(prog="python -m bench.followers", description=__doc__)
+    parser.add_argument("role", nargs="?", default="bench")
+    parser.add_argument("args", nargs="*")
+    parser.add_argument("--frames", type=int, default=300)
+    parser.add_argument("--before", help="also measure the writes per frame of this revision")
+    parser.add_argument("--poll-ms", type=float, default=20.0)
+    args = parser.parse_args(argv)
+    if args.role == "writer":
+        asyncio.run(writer(args.args[0], args.args[1], int(args.args[2])))
+        return 0
+    if args.role == "follower":
+        asyncio.run(follower(args.args[0], args.args[1], float(args.args[2])))
+        return 0
+
+    from anchoring.store.embedded import EmbeddedFerretDB, free_port
+    from bench.report import table, write_section
+
+    with tempfile.TemporaryDirectory() as tmp, EmbeddedFerretDB(Path(tmp), port=free_port()) as db:
+        uri = os.environ.get("MONGODB_URI") or db.uri
+        print("measuring writes per frame ...", file=sys.stderr)
+        after = asyncio.run(count_writes(uri, f"after_{os.getpid()}", args.frames))
+        before = writes_before(args.before, uri, args.frames) if args.before else None
+        print("measuring visibility delays ...", file=sys.stderr)
+        rows = visibility(uri, args.frames, args.poll_ms / 1000)
+    writes = [["this revision", f"{after['commands']:.2f}", f"{after['documents']:.2f}"]]
+    if before is not None:
+        writes.insert(
+            0,
+            [f"before ({args.before})", f"{before['commands']:.2f}", f"{before['documents']:.2f}"],
+        )
+    body = (
+        "Frames of 10 re-perceived objects, one new object every 10th frame, anchored by "
+        "`AnchorManager` with the semantic layer attached (as in the server), on FerretDB; "
+        "every insert / update / delete / findAndModify command counted.\n\n"
+        + table(["code", "write commands / frame", "documents written / frame"], writes)
+        + "\n\nDelay from a commit in one process to the listeners of another process hearing "
+        f"it (writer at 30 frames/s of 10 anchors, {args.frames} frames, 2 followers polling "
+        f"every {args.poll_ms:.0f} ms; FerretDB has no change streams):\n\n"
+        + table(
+            ["follower", "commits heard", "p50 ms", "p99 ms", "max ms"],
+            [
+                [i + 1, r["commits"], f"{r['p50']:.1f}", f"{r['p99']:.1f}", f"{r['max']:.1f}"]
+                for i, r in enumerate(rows)
+            ],
+        )
+    )
+    command = "python -m bench.followers" + (f" --before {args.before}" if args.before else "")
+    write_section("followers", "Several processes on one database (issue 10)", command, body)
+    print(body)
+    med = statistics.median(r["p99"] for r in rows)
+    print(f"median follower p99: {med:.1f} ms", file=sys.stderr)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
