@@ -51,6 +51,8 @@ log = logging.getLogger(__name__)
 
 ANCHORS: Final = "anchors"  # legacy snapshot (read at start, never written)
 COUNTERS: Final = "symbol_counters"  # legacy symbol counters (read at start)
+IDLE_AFTER_S: Final = 2.0  # no commit of another process for this long: poll less often
+IDLE_POLLS: Final = 5  # at most this many poll intervals between polls when idle
 
 
 @dataclass(frozen=True, slots=True)
@@ -227,18 +229,18 @@ class AnchorStore(WorkingSet):
         assert self._mongo_log is not None
         mongo_log = self._mongo_log
         delay = self.config.follow_poll_s
-        last_ok = time.monotonic()
+        last_ok = last_commit = time.monotonic()
         while self._following():
             try:
                 commit = await mongo_log.read(self.revision + 1)
                 if commit is None and time.monotonic() - last_ok > self.config.retention_s / 2:
                     await self._resync()  # may have missed compacted commits while away
                 last_ok = time.monotonic()
-                delay = self.config.follow_poll_s
             except StoreUnavailableError as exc:
-                log.warning("cannot follow the anchor log (%s); retrying", exc)
-                delay = min(max(delay * 2, 0.1), 2.0)
-                commit = None
+                if time.monotonic() - last_ok < 5.0:  # once an outage, not every retry
+                    log.warning("cannot follow the anchor log (%s); retrying", exc)
+                await asyncio.sleep(1.0)
+                continue
             except InvalidAnchorError as exc:
                 log.error("cannot read commit %d: %s", self.revision + 1, exc)
                 delay, commit = 1.0, None
@@ -249,7 +251,12 @@ class AnchorStore(WorkingSet):
                 delay, commit = 1.0, None
             if commit is None:
                 await asyncio.sleep(delay)
+                if time.monotonic() - last_commit > IDLE_AFTER_S:
+                    # Nothing for a while: poll less often, up to IDLE_POLLS times slower.
+                    delay = min(delay * 1.25, self.config.follow_poll_s * IDLE_POLLS)
                 continue
+            last_commit = time.monotonic()
+            delay = self.config.follow_poll_s
             async with self._lock:
                 self.receive(commit)  # a no-op when this process appended it meanwhile
 
