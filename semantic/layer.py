@@ -342,6 +342,7 @@ class SemanticLayer:
             if len(stale) <= chunk:
                 await self.store.set_hypernyms(synset, hypernyms)
                 return
+
             def with_hypernyms(anchor: Anchor) -> Anchor:
                 return anchor.replace(hypernyms=hypernyms)
 
