@@ -53,6 +53,7 @@ ANCHORS: Final = "anchors"  # legacy snapshot (read at start, never written)
 COUNTERS: Final = "symbol_counters"  # legacy symbol counters (read at start)
 IDLE_AFTER_S: Final = 2.0  # no commit of another process for this long: poll less often
 IDLE_POLLS: Final = 5  # at most this many poll intervals between polls when idle
+READ_AHEAD: Final = 8  # commits looked up at once after a hit
 
 
 @dataclass(frozen=True, slots=True)
@@ -230,12 +231,16 @@ class AnchorStore(WorkingSet):
         mongo_log = self._mongo_log
         delay = self.config.follow_poll_s
         last_ok = last_commit = time.monotonic()
+        ahead = 1
         while self._following():
             try:
                 commit = await mongo_log.read(self.revision + 1)
                 if commit is None and time.monotonic() - last_ok > self.config.retention_s / 2:
                     await self._resync()  # may have missed compacted commits while away
                 last_ok = time.monotonic()
+                # Lagging behind (the last run found more): look further ahead at once.
+                more = await mongo_log.read_run(commit.seq + 1, ahead) if commit else []
+                ahead = min(READ_AHEAD, max(1, len(more)))
             except StoreUnavailableError as exc:
                 if time.monotonic() - last_ok < 5.0:  # once an outage, not every retry
                     log.warning("cannot follow the anchor log (%s); retrying", exc)
@@ -258,7 +263,8 @@ class AnchorStore(WorkingSet):
             last_commit = time.monotonic()
             delay = self.config.follow_poll_s
             async with self._lock:
-                self.receive(commit)  # a no-op when this process appended it meanwhile
+                for each in (commit, *more):
+                    self.receive(each)  # a no-op when this process appended it meanwhile
 
     def _following(self) -> bool:
         return not self._closing

@@ -414,10 +414,7 @@ class WorkingSet:
             DuplicateSymbolError: an anchor with this symbol exists, or existed.
             StoreUnavailableError: the database is unreachable; nothing was written.
         """
-        changes = await self.apply(WriteBatch().create(anchor))
-        stored = changes[0].anchor
-        assert stored is not None
-        return stored
+        return _stored(await self.apply(WriteBatch().create(anchor)))
 
     async def update(self, anchor: Anchor) -> Anchor:
         """Replace an anchor by ``anchor``, a changed copy of its current revision.
@@ -427,10 +424,7 @@ class WorkingSet:
             ConflictError: the anchor changed since ``anchor`` was read from it.
             StoreUnavailableError: the database is unreachable; nothing was written.
         """
-        changes = await self.apply(WriteBatch().update(anchor))
-        stored = changes[0].anchor
-        assert stored is not None
-        return stored
+        return _stored(await self.apply(WriteBatch().update(anchor)))
 
     async def delete(self, symbol: str) -> Anchor:
         """Delete an anchor (its symbol is never reused) and return its last state.
@@ -495,10 +489,7 @@ class WorkingSet:
                 batch.delete(other.symbol, merged_into=new.symbol)
             return batch
 
-        changes = await self.transact(build)
-        stored = changes[0].anchor
-        assert stored is not None
-        return stored
+        return _stored(await self.transact(build))
 
     async def set_hypernyms(self, synset: str, hypernyms: Sequence[str]) -> int:
         """Set the hypernym-path field of every anchor of ``synset``; return how many changed.
@@ -551,3 +542,10 @@ class WorkingSet:
             if progress is not None:
                 progress(len(batch))
         return total
+
+
+def _stored(changes: Sequence[AnchorChange]) -> Anchor:
+    """The anchor as the first change of a commit stored it."""
+    stored = changes[0].anchor
+    assert stored is not None
+    return stored

@@ -18,6 +18,7 @@ from anchoring.anchor_state import (
 )
 from anchoring.model import Anchor, AnchorState
 from anchoring.store.codec import decode_anchor, encode_anchor
+from tests.anchoring.ferretdb_shapes import dotted_keys, nested_arrays
 
 MATCHING = MatchState(
     n=12,
@@ -110,22 +111,6 @@ DAMAGED_TRACKING = [
 ]
 
 
-def _nested_arrays(value: Any) -> bool:
-    if isinstance(value, list):
-        return any(isinstance(v, list) or _nested_arrays(v) for v in value)
-    if isinstance(value, dict):
-        return any(_nested_arrays(v) for v in value.values())
-    return False
-
-
-def _dotted_keys(value: Any) -> bool:
-    if isinstance(value, dict):
-        return any("." in k or _dotted_keys(v) for k, v in value.items())
-    if isinstance(value, list):
-        return any(_dotted_keys(v) for v in value)
-    return False
-
-
 def _bson_round_trip(doc: dict[str, Any]) -> dict[str, Any]:
     return bson.decode(bson.encode(doc))
 
@@ -152,8 +137,8 @@ def test_the_typed_state_survives_the_document(
 ) -> None:
     anchor = tracked.replace(matching=matching, tracking=tracking, extra={"source": "test"})
     doc = encode_anchor(anchor, rev=3, updated=anchor.last_seen)
-    assert not _nested_arrays(doc)  # FerretDB refuses arrays directly inside arrays
-    assert not _dotted_keys(doc)  # and dots in field names (class symbols have them)
+    assert not nested_arrays(doc)  # FerretDB refuses arrays directly inside arrays
+    assert not dotted_keys(doc)  # and dots in field names (class symbols have them)
     loaded = decode_anchor(_bson_round_trip(doc))
     assert loaded.matching == matching
     assert loaded.tracking == tracking

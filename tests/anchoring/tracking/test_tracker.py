@@ -3,13 +3,13 @@
 from __future__ import annotations
 
 import math
-from typing import Any
 
 import pytest
 
 from anchoring.model import AnchorState, Vec3
 from anchoring.store.codec import decode_tracking, encode_tracking
 from anchoring.tracking import AnchorTracker, TrackerConfig, stored_belief
+from tests.anchoring.ferretdb_shapes import dotted_keys, nested_arrays
 from tests.anchoring.tracking.helpers import (
     BALL,
     CUP,
@@ -200,22 +200,6 @@ def test_a_restarted_tracker_reads_its_beliefs_back(scene: Scene) -> None:
     assert restarted.tracking("ball-1").since == scene.tracking("ball-1").since
 
 
-def _nested_arrays(value: Any) -> bool:
-    if isinstance(value, list):
-        return any(isinstance(v, list) or _nested_arrays(v) for v in value)
-    if isinstance(value, dict):
-        return any(_nested_arrays(v) for v in value.values())
-    return False
-
-
-def _dotted_keys(value: Any) -> bool:
-    if isinstance(value, dict):
-        return any("." in k or _dotted_keys(v) for k, v in value.items())
-    if isinstance(value, list):
-        return any(_dotted_keys(v) for v in value)
-    return False
-
-
 def test_the_stored_belief_is_valid_for_ferretdb_and_reads_back(scene: Scene) -> None:
     _ball_under_cup(scene)
     belief = scene.tracker.beliefs()["ball-1"]
@@ -226,8 +210,8 @@ def test_the_stored_belief_is_valid_for_ferretdb_and_reads_back(scene: Scene) ->
     ]
     assert math.isclose(sum(h.p for h in stored.hypotheses), 1.0, abs_tol=1e-3)
     doc = encode_tracking(stored)
-    assert not _nested_arrays(doc)
-    assert not _dotted_keys(doc)
+    assert not nested_arrays(doc)
+    assert not dotted_keys(doc)
     assert decode_tracking(doc) == stored
 
 
