@@ -19,6 +19,7 @@ from __future__ import annotations
 import argparse
 import asyncio
 import json
+import logging
 import os
 import statistics
 import subprocess
@@ -243,6 +244,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--before", help="also measure the writes per frame of this revision")
     parser.add_argument("--poll-ms", type=float, default=20.0)
     args = parser.parse_args(argv)
+    if args.role in ("writer", "follower"):
+        logging.basicConfig(level=logging.INFO, format=f"{args.role} %(asctime)s %(message)s")
     if args.role == "writer":
         asyncio.run(writer(args.args[0], args.args[1], int(args.args[2])))
         return 0

@@ -232,22 +232,21 @@ class MongoLog:
         return decode_commit(doc)
 
     async def read_run(self, first: int, count: int) -> list[Commit]:
-        """The commits ``first, first + 1, ...`` up to the first missing one, looked up
-        ``count`` at a time concurrently (a follower that fell behind catches up at the
-        database's throughput, not at one round trip per commit).
+        """The commits ``first .. first + count - 1`` up to the first missing one, looked up
+        concurrently (a follower that fell behind catches up at the database's throughput,
+        not at one round trip per commit).
 
         Raises:
             StoreUnavailableError: the database is unreachable.
             InvalidAnchorError: a commit is damaged.
         """
+        found = await asyncio.gather(*(self.read(first + i) for i in range(count)))
         out: list[Commit] = []
-        while True:
-            start = first + len(out)
-            found = await asyncio.gather(*(self.read(start + i) for i in range(count)))
-            for commit in found:
-                if commit is None:
-                    return out
-                out.append(commit)
+        for commit in found:
+            if commit is None:
+                break
+            out.append(commit)
+        return out
 
     async def read_all(self, after: int = 0) -> list[Commit]:
         """Every commit after ``after`` in order, with one scan (start, or a follower that

@@ -231,6 +231,7 @@ class AnchorStore(WorkingSet):
         mongo_log = self._mongo_log
         delay = self.config.follow_poll_s
         last_ok = last_commit = time.monotonic()
+        last_warned = 0.0
         ahead = 1
         while self._following():
             try:
@@ -238,11 +239,13 @@ class AnchorStore(WorkingSet):
                 if commit is None and time.monotonic() - last_ok > self.config.retention_s / 2:
                     await self._resync()  # may have missed compacted commits while away
                 last_ok = time.monotonic()
-                # Lagging behind (the last run found more): look further ahead at once.
+                # Lagging behind (the last look-ahead found all it asked for): look
+                # further ahead at once next time.
                 more = await mongo_log.read_run(commit.seq + 1, ahead) if commit else []
-                ahead = min(READ_AHEAD, max(1, len(more)))
+                ahead = min(READ_AHEAD, 2 * ahead) if len(more) == ahead else 1
             except StoreUnavailableError as exc:
-                if time.monotonic() - last_ok < 5.0:  # once an outage, not every retry
+                if time.monotonic() - last_warned > 10.0:  # not at every retry
+                    last_warned = time.monotonic()
                     log.warning("cannot follow the anchor log (%s); retrying", exc)
                 await asyncio.sleep(1.0)
                 continue
