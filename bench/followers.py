@@ -18,15 +18,17 @@ from __future__ import annotations
 
 import argparse
 import asyncio
+import contextlib
 import json
 import logging
 import os
-import statistics
+import shutil
 import subprocess
 import sys
 import tempfile
 import time
 from collections import Counter
+from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
@@ -243,6 +245,12 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--frames", type=int, default=300)
     parser.add_argument("--before", help="also measure the writes per frame of this revision")
     parser.add_argument("--poll-ms", type=float, default=20.0)
+    parser.add_argument(
+        "--backend",
+        choices=["sqlite", "postgresql", "both"],
+        default="both",
+        help="FerretDB's backend (postgresql needs Debian's postgresql package)",
+    )
     args = parser.parse_args(argv)
     if args.role in ("writer", "follower"):
         logging.basicConfig(level=logging.INFO, format=f"{args.role} %(asctime)s %(message)s")
@@ -253,44 +261,109 @@ def main(argv: list[str] | None = None) -> int:
         asyncio.run(follower(args.args[0], args.args[1], float(args.args[2])))
         return 0
 
-    from anchoring.store.embedded import EmbeddedFerretDB, free_port
-    from bench.report import table, write_section
+    from bench.report import table
 
-    with tempfile.TemporaryDirectory() as tmp, EmbeddedFerretDB(Path(tmp), port=free_port()) as db:
-        uri = os.environ.get("MONGODB_URI") or db.uri
-        print("measuring writes per frame ...", file=sys.stderr)
-        after = asyncio.run(count_writes(uri, f"after_{os.getpid()}", args.frames))
-        before = writes_before(args.before, uri, args.frames) if args.before else None
-        print("measuring visibility delays ...", file=sys.stderr)
-        rows = visibility(uri, args.frames, args.poll_ms / 1000)
-    writes = [["this revision", f"{after['commands']:.2f}", f"{after['documents']:.2f}"]]
-    if before is not None:
-        writes.insert(
-            0,
-            [f"before ({args.before})", f"{before['commands']:.2f}", f"{before['documents']:.2f}"],
+    backends = ["sqlite", "postgresql"] if args.backend == "both" else [args.backend]
+    sections = []
+    for backend in backends:
+        with database(backend) as uri:
+            print(f"[{backend}] measuring writes per frame ...", file=sys.stderr)
+            after = asyncio.run(count_writes(uri, f"after_{os.getpid()}", args.frames))
+            before = writes_before(args.before, uri, args.frames) if args.before else None
+            print(f"[{backend}] measuring visibility delays ...", file=sys.stderr)
+            rows = visibility(uri, args.frames, args.poll_ms / 1000)
+        writes: list[list[object]] = [
+            ["this revision", f"{after['commands']:.2f}", f"{after['documents']:.2f}"]
+        ]
+        if before is not None:
+            writes.insert(
+                0,
+                [
+                    f"before ({args.before})",
+                    f"{before['commands']:.2f}",
+                    f"{before['documents']:.2f}",
+                ],
+            )
+        sections.append(
+            f"### FerretDB v1.24.2 on {backend}\n\n"
+            + table(["code", "write commands / frame", "documents written / frame"], writes)
+            + "\n\n"
+            + table(
+                ["follower", "commits heard", "p50 ms", "p99 ms", "max ms"],
+                [
+                    [i + 1, r["commits"], f"{r['p50']:.1f}", f"{r['p99']:.1f}", f"{r['max']:.1f}"]
+                    for i, r in enumerate(rows)
+                ],
+            )
         )
     body = (
-        "Frames of 10 re-perceived objects, one new object every 10th frame, anchored by "
-        "`AnchorManager` with the semantic layer attached (as in the server), on FerretDB; "
-        "every insert / update / delete / findAndModify command counted.\n\n"
-        + table(["code", "write commands / frame", "documents written / frame"], writes)
-        + "\n\nDelay from a commit in one process to the listeners of another process hearing "
-        f"it (writer at 30 frames/s of 10 anchors, {args.frames} frames, 2 followers polling "
-        f"every {args.poll_ms:.0f} ms; FerretDB has no change streams):\n\n"
-        + table(
-            ["follower", "commits heard", "p50 ms", "p99 ms", "max ms"],
-            [
-                [i + 1, r["commits"], f"{r['p50']:.1f}", f"{r['p99']:.1f}", f"{r['max']:.1f}"]
-                for i, r in enumerate(rows)
-            ],
-        )
+        "Writes: frames of 10 re-perceived objects, one new object every 10th frame, "
+        "anchored by `AnchorManager` with the semantic layer attached (as in the server); "
+        "every insert / update / delete / findAndModify command counted. Delays: from a "
+        "commit in one process to the listeners of another process hearing it (a writer "
+        f"process at 30 frames/s of 10 anchors, {args.frames} frames; 2 follower processes "
+        f"polling every {args.poll_ms:.0f} ms: FerretDB has no change streams).\n\n"
+        + "\n\n".join(sections)
     )
     command = "python -m bench.followers" + (f" --before {args.before}" if args.before else "")
+    command += f" --frames {args.frames} --backend {args.backend}"
+    from bench.report import write_section
+
     write_section("followers", "Several processes on one database (issue 10)", command, body)
     print(body)
-    med = statistics.median(r["p99"] for r in rows)
-    print(f"median follower p99: {med:.1f} ms", file=sys.stderr)
     return 0
+
+
+@contextlib.contextmanager
+def database(backend: str) -> Iterator[str]:
+    """A fresh FerretDB on ``backend`` (``$MONGODB_URI`` instead, when it is set)."""
+    from anchoring.store.embedded import EmbeddedFerretDB, free_port
+
+    if os.environ.get("MONGODB_URI"):
+        yield os.environ["MONGODB_URI"]
+        return
+    with tempfile.TemporaryDirectory() as tmp:
+        pg_url = None
+        if backend == "postgresql":
+            pg_url = stack_postgres(Path(tmp) / "pg")
+        try:
+            with EmbeddedFerretDB(Path(tmp), port=free_port(), postgresql_url=pg_url) as db:
+                yield db.uri
+        finally:
+            if pg_url:
+                _as_postgres("pg_ctl", "-D", str(Path(tmp) / "pg"), "-m", "fast", "stop")
+
+
+def _as_postgres(tool: str, *args: str) -> None:
+    binary = f"/usr/lib/postgresql/15/bin/{tool}"
+    command = [binary, *args]
+    if os.geteuid() == 0:  # PostgreSQL refuses to run as root
+        command = ["runuser", "-u", "postgres", "--", *command]
+    subprocess.run(command, check=True, capture_output=True)
+
+
+def stack_postgres(data: Path) -> str:
+    """Start a throw-away PostgreSQL cluster in ``data``; return FerretDB's URL for it."""
+    from anchoring.store.embedded import free_port
+
+    data.mkdir(parents=True)
+    if os.geteuid() == 0:
+        shutil.chown(data, "postgres")
+        shutil.chown(data.parent, "postgres")
+    _as_postgres("initdb", "-D", str(data), "-U", "ferret", "--auth=trust")
+    port = free_port()
+    _as_postgres(
+        "pg_ctl",
+        "-D",
+        str(data),
+        "-l",
+        str(data / "server.log"),  # else the server keeps pg_ctl's output pipe open
+        "-w",
+        "-o",
+        f"-p {port} -k {data} -c fsync=off",
+        "start",
+    )
+    return f"postgres://ferret@127.0.0.1:{port}/postgres"
 
 
 if __name__ == "__main__":

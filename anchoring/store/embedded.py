@@ -100,7 +100,8 @@ def ping(uri: str, timeout_s: float = 1.0) -> bool:
 
 @dataclass
 class EmbeddedFerretDB:
-    """One FerretDB process on SQLite files under ``data_dir``.
+    """One FerretDB process on SQLite files under ``data_dir`` (or on the PostgreSQL at
+    ``postgresql_url``, whose queries by ``_id`` use an index: SQLite's scan).
 
     Use as a context manager, or call :meth:`start` and :meth:`stop`.
     """
@@ -110,6 +111,7 @@ class EmbeddedFerretDB:
     host: str = "127.0.0.1"
     log_path: Path | None = None
     start_timeout_s: float = 30.0
+    postgresql_url: str | None = None
     _process: subprocess.Popen[bytes] | None = None
 
     @property
@@ -133,15 +135,14 @@ class EmbeddedFerretDB:
         self.data_dir.mkdir(parents=True, exist_ok=True)
         log_path = self.log_path or self.data_dir / "ferretdb.log"
         log_path.parent.mkdir(parents=True, exist_ok=True)
+        backend = (
+            ["-handler", "postgresql", "-postgresql-url", self.postgresql_url]
+            if self.postgresql_url
+            else ["-sqlite-dir", str(self.data_dir)]
+        )
         with open(log_path, "ab") as log:
             self._process = subprocess.Popen(
-                [
-                    str(launcher),
-                    "-listen-addr",
-                    f"{self.host}:{self.port}",
-                    "-sqlite-dir",
-                    str(self.data_dir),
-                ],
+                [str(launcher), "-listen-addr", f"{self.host}:{self.port}", *backend],
                 stdout=log,
                 stderr=subprocess.STDOUT,
                 stdin=subprocess.DEVNULL,

@@ -122,6 +122,14 @@ class CommitLog(Protocol):
         """
         ...
 
+    async def read_run(self, first: int, count: int) -> list[Commit]:
+        """The commits ``first .. first + count - 1`` up to the first missing one.
+
+        Raises:
+            StoreUnavailableError: the database is unreachable.
+        """
+        ...
+
 
 @dataclass
 class MemorySymbols:
@@ -160,6 +168,15 @@ class MemoryLog:
 
     async def read(self, seq: int) -> Commit | None:
         return self._commits.get(seq)
+
+    async def read_run(self, first: int, count: int) -> list[Commit]:
+        out = []
+        for seq in range(first, first + count):
+            commit = self._commits.get(seq)
+            if commit is None:
+                break
+            out.append(commit)
+        return out
 
     def commits(self) -> Sequence[Commit]:
         return [self._commits[s] for s in sorted(self._commits)]

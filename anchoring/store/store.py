@@ -126,6 +126,7 @@ class AnchorStore(WorkingSet):
             self.db, self.origin, write_deadline_s=self.config.write_deadline_s
         )
         self.log = self._mongo_log
+        self.commit_deadline_s = max(30.0, 3 * self.config.write_deadline_s)
         await call(self._ensure_indexes)
         await self._load()
         self.loaded_at = time.time()
@@ -406,4 +407,7 @@ class _ClosedLog:
         raise StoreError("the anchor store is not open")
 
     async def read(self, seq: int) -> Commit | None:
+        raise StoreError("the anchor store is not open")
+
+    async def read_run(self, first: int, count: int) -> list[Commit]:
         raise StoreError("the anchor store is not open")

@@ -24,8 +24,10 @@ follower) and reach the listeners the same way. The in-memory anchor space
 from __future__ import annotations
 
 import asyncio
+import itertools
 import logging
 import os
+import random
 import socket
 import time
 import uuid
@@ -55,7 +57,7 @@ Hook = Callable[[list[Anchor]], list[Anchor]]
 filled (same symbols, same order). Runs under the commit lock: memory only, no I/O."""
 Build = Callable[[], WriteBatch | Awaitable[WriteBatch]]
 
-MAX_ATTEMPTS: Final = 16
+READ_AHEAD: Final = 8  # commits read at once while catching up
 
 
 def process_id() -> str:
@@ -93,6 +95,7 @@ class WorkingSet:
         self.log = log
         self.history_limit = history_limit
         self.origin = origin or process_id()
+        self.commit_deadline_s = 30.0  # how long a commit keeps losing races before it fails
         self.index = AnchorIndex()
         self.revision = 0  # sequence number of the last commit applied
         self.stats = CommitStats()
@@ -199,7 +202,8 @@ class WorkingSet:
             As :meth:`apply`, for the batch ``build`` returns.
         """
         async with self._lock:
-            for _ in range(MAX_ATTEMPTS):
+            deadline = time.monotonic() + self.commit_deadline_s
+            for attempt in itertools.count():
                 result = build()
                 batch = await result if isinstance(result, Awaitable) else result
                 if not batch and batch.lease is None:
@@ -209,7 +213,15 @@ class WorkingSet:
                     await self.log.append(commit)
                 except SequenceTakenError:
                     self.stats.retries += 1
+                    if time.monotonic() > deadline:
+                        raise StoreWriteError(
+                            f"gave up committing after {attempt + 1} attempts in "
+                            f"{self.commit_deadline_s:.0f} s: other processes kept committing "
+                            "first"
+                        ) from None
                     await self._catch_up()
+                    # Random back-off breaks the symmetry of processes that keep colliding.
+                    await asyncio.sleep(random.uniform(0.0, min(0.002 * 2**attempt, 0.2)))
                     continue
                 self.stats.commits += 1
                 self.stats.writes += len(commit.ops)
@@ -217,10 +229,7 @@ class WorkingSet:
                 if notify:
                     self._notify(changes)
                 return changes
-            raise StoreWriteError(
-                f"gave up committing after {MAX_ATTEMPTS} attempts: other processes kept "
-                "committing first"
-            )
+        raise AssertionError("unreachable")
 
     def _prepare(self, batch: WriteBatch) -> Commit:
         """The commit of ``batch`` on the current state (validated, rebased, hooked).
@@ -387,13 +396,15 @@ class WorkingSet:
             return await self._catch_up()
 
     async def _catch_up(self) -> int:
-        count = 0
+        count, ahead = 0, 1
         while True:
-            commit = await self.log.read(self.revision + 1)
-            if commit is None:
+            commits = await self.log.read_run(self.revision + 1, ahead)
+            for commit in commits:
+                self.receive(commit)
+            count += len(commits)
+            if len(commits) < ahead:
                 return count
-            self.receive(commit)
-            count += 1
+            ahead = min(2 * ahead, READ_AHEAD)
 
     def receive(self, commit: Commit) -> bool:
         """Apply the next commit of another process (the caller holds the commit lock or
