@@ -94,9 +94,9 @@ class AnchorStore(WorkingSet):
         self._client: AsyncMongoClient[dict[str, Any]] | None = None
         self._mongo_log: MongoLog | None = None
         super().__init__(_ClosedLog(), history_limit=config.history_limit, origin=config.origin)
-        self._latest: dict[str, int] = {}  # symbol → the commit holding its current state
+        self._latest: dict[str, int] = {}  # symbol (or lease, frame) → its newest commit
         self._live: dict[int, int] = {}  # commit → how many of its ops are current
-        self._keep: set[int] = set()  # commits with deletes or leases: never superseded
+        self._keep: set[int] = set()  # commits with deletes: never superseded
         self._garbage: list[tuple[int, float]] = []  # (commit, when it became garbage)
         self._compaction: asyncio.Task[int] | None = None
         self._follower: asyncio.Task[None] | None = None
@@ -310,22 +310,26 @@ class AnchorStore(WorkingSet):
     # -- compaction ----------------------------------------------------------------------
 
     def _applied(self, commit: Commit) -> None:
+        # A commit is garbage once everything it holds was written again later: each
+        # anchor it wrote, and the lease and the newest frame stamp of its partition
+        # (which the working set rebuilds from the log at start).
+        keys = [op.symbol for op in commit.ops]
+        if commit.lease is not None:
+            keys.append(f"\x00lease/{commit.lease.partition}")
+        if commit.partition and commit.frame is not None:
+            keys.append(f"\x00frame/{commit.partition}")
         now = time.time()
-        live = 0
-        for op in commit.ops:
-            previous = self._latest.get(op.symbol)
+        for key in keys:
+            previous = self._latest.get(key)
             if previous is not None and previous in self._live:
                 self._live[previous] -= 1
                 if self._live[previous] == 0 and previous not in self._keep:
                     self._garbage.append((previous, now))
-            self._latest[op.symbol] = commit.seq
-            live += 1
-            if op.kind is OpKind.DELETE:
-                self._keep.add(commit.seq)
-        if commit.lease is not None:
-            self._keep.add(commit.seq)
-        self._live[commit.seq] = live
-        if live == 0 and commit.seq not in self._keep:
+            self._latest[key] = commit.seq
+        if any(op.kind is OpKind.DELETE for op in commit.ops):
+            self._keep.add(commit.seq)  # a deletion is never written again
+        self._live[commit.seq] = len(keys)
+        if not keys and commit.seq not in self._keep:
             self._garbage.append((commit.seq, now))
         if self._mongo_log is not None:
             self._maybe_compact()

@@ -7,7 +7,12 @@ from collections.abc import Callable
 import numpy as np
 import pytest
 
-from anchoring.errors import AnchorNotFoundError, DuplicateSymbolError, InvalidAnchorError
+from anchoring.errors import (
+    AnchorNotFoundError,
+    DuplicateFrameError,
+    DuplicateSymbolError,
+    InvalidAnchorError,
+)
 from anchoring.model import Anchor, ChangeKind, Observation
 from anchoring.store import AnchorChange, AnchorQuery, AnchorStore, StoreConfig, WriteBatch
 from anchoring.store.mongo_log import LOG
@@ -195,3 +200,26 @@ async def test_import_many(store: AnchorStore, make_anchor: Callable[..., Anchor
     assert await store.allocate_symbol("pasta") == "pasta-1201"
     with pytest.raises(DuplicateSymbolError):
         await store.import_anchors([make_anchor("pasta-7")])
+
+
+async def test_compaction_keeps_the_newest_lease_and_frame_of_a_partition(
+    mongo_uri: str, database_name: str, make_anchor: Callable[..., Anchor]
+) -> None:
+    config = StoreConfig(mongo_uri, database=database_name, compact_after=10**9, origin="p1")
+    async with AnchorStore(config) as st:
+        for _ in range(5):  # renewals
+            await st.take_lease("kitchen", ttl_s=60.0)
+        cup = await st.create(make_anchor("cup-1"))
+        for stamp, color in ((1.0, "blue"), (2.0, "green")):
+            batch = WriteBatch(partition="kitchen", frame=stamp)
+            cup = (await st.apply(batch.update(cup.replace(color=color))))[0].anchor  # type: ignore[assignment]
+        # 4 superseded renewals, cup-1's create and the first frame's commit.
+        assert await st.compact(retention_s=0.0) == 6
+    async with AnchorStore(config) as again:
+        lease = again.lease("kitchen")
+        assert lease is not None
+        assert (lease.holder, lease.epoch) == ("p1", 1)
+        assert again.last_frame("kitchen") == 2.0
+        stale = WriteBatch(partition="kitchen", frame=2.0)
+        with pytest.raises(DuplicateFrameError):  # a re-sent frame, even after a restart
+            await again.apply(stale.update(again.index.get("cup-1").replace(color="red")))  # type: ignore[union-attr]
