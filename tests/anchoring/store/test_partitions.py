@@ -9,14 +9,10 @@ anchors the rest: in the log every frame is anchored exactly once.
 
 from __future__ import annotations
 
-import asyncio
-import json
-import sys
-from typing import Any
-
 import pytest
 
 from anchoring.store import AnchorStore, StoreConfig
+from tests.anchoring.store.child import Child
 
 pytestmark = pytest.mark.anyio
 
@@ -24,36 +20,12 @@ TTL = 1.0
 FRAMES = [1_700_000_000.0 + 0.1 * i for i in range(40)]
 
 
-class Stream:
-    def __init__(self, process: asyncio.subprocess.Process) -> None:
-        self.process = process
-
-    async def read(self) -> dict[str, Any]:
-        assert self.process.stdout is not None
-        line = await asyncio.wait_for(self.process.stdout.readline(), timeout=60.0)
-        if not line:
-            assert self.process.stderr is not None
-            raise AssertionError((await self.process.stderr.read()).decode()[-3000:])
-        message: dict[str, Any] = json.loads(line)
-        return message
-
-    async def send(self, stamp: float) -> dict[str, Any]:
-        assert self.process.stdin is not None
-        self.process.stdin.write(f"{stamp!r}\n".encode())
-        return await self.read()
-
-
-async def start(uri: str, database: str, name: str) -> Stream:
-    process = await asyncio.create_subprocess_exec(
-        sys.executable, "-m", "tests.anchoring.store.stream_worker",
-        uri, database, name, "kitchen", str(TTL),
-        stdin=asyncio.subprocess.PIPE,
-        stdout=asyncio.subprocess.PIPE,
-        stderr=asyncio.subprocess.PIPE,
-    )  # fmt: skip
-    stream = Stream(process)
-    assert (await stream.read()) == {"ready": name}
-    return stream
+async def start(uri: str, database: str, name: str) -> Child:
+    child = await Child.start(
+        "tests.anchoring.store.stream_worker", uri, database, name, "kitchen", str(TTL)
+    )
+    assert (await child.read()) == {"ready": name}
+    return child
 
 
 async def test_a_killed_holder_is_taken_over_without_double_or_lost_frames(
@@ -62,7 +34,7 @@ async def test_a_killed_holder_is_taken_over_without_double_or_lost_frames(
     a = await start(mongo_uri, database_name, "a")
     b = await start(mongo_uri, database_name, "b")
     try:
-        confirmed = [await a.send(stamp) for stamp in FRAMES[:25]]
+        confirmed = [await a.ask(repr(stamp)) for stamp in FRAMES[:25]]
         assert all("anchored" in c for c in confirmed)
         # The last frames were sent but their confirmations never arrived: A dies.
         assert a.process.stdin is not None
@@ -71,12 +43,10 @@ async def test_a_killed_holder_is_taken_over_without_double_or_lost_frames(
         a.process.kill()
         await a.process.wait()
         # The client re-sends everything after the last confirmed frame to B.
-        replies = [await b.send(stamp) for stamp in FRAMES[25:]]
+        replies = [await b.ask(repr(stamp)) for stamp in FRAMES[25:]]
     finally:
-        for s in (a, b):
-            if s.process.returncode is None:
-                s.process.kill()
-            await s.process.wait()
+        for child in (a, b):
+            await child.end()
     anchored_by_b = [r["anchored"] for r in replies if "anchored" in r]
     duplicates = [r["duplicate"] for r in replies if "duplicate" in r]
     assert sorted(anchored_by_b + duplicates) == FRAMES[25:]

@@ -7,16 +7,13 @@ same balls, deletes — then each dumps its working set once its follower has ca
 
 from __future__ import annotations
 
-import asyncio
-import json
-import sys
 from collections.abc import Callable
-from typing import Any
 
 import pytest
 
 from anchoring.model import Anchor
 from anchoring.store import AnchorStore, StoreConfig
+from tests.anchoring.store.child import Child
 from tests.anchoring.store.worker import dump
 
 pytestmark = pytest.mark.anyio
@@ -25,38 +22,8 @@ WORKERS = 3
 ROUNDS = 20
 
 
-class Worker:
-    def __init__(self, process: asyncio.subprocess.Process) -> None:
-        self.process = process
-
-    async def read(self) -> dict[str, Any]:
-        assert self.process.stdout is not None
-        line = await asyncio.wait_for(self.process.stdout.readline(), timeout=120.0)
-        if not line:
-            assert self.process.stderr is not None
-            raise AssertionError((await self.process.stderr.read()).decode()[-3000:])
-        message: dict[str, Any] = json.loads(line)
-        return message
-
-    def send(self, text: str) -> None:
-        assert self.process.stdin is not None
-        self.process.stdin.write(text.encode() + b"\n")
-
-
-async def start(uri: str, database: str, name: str) -> Worker:
-    process = await asyncio.create_subprocess_exec(
-        sys.executable,
-        "-m",
-        "tests.anchoring.store.worker",
-        uri,
-        database,
-        name,
-        str(ROUNDS),
-        stdin=asyncio.subprocess.PIPE,
-        stdout=asyncio.subprocess.PIPE,
-        stderr=asyncio.subprocess.PIPE,
-    )
-    return Worker(process)
+async def start(uri: str, database: str, name: str) -> Child:
+    return await Child.start("tests.anchoring.store.worker", uri, database, name, str(ROUNDS))
 
 
 async def test_three_processes_converge_without_losing_an_update(
@@ -79,9 +46,7 @@ async def test_three_processes_converge_without_losing_an_update(
         dumps = [(await w.read())["dump"] for w in workers]
     finally:
         for w in workers:
-            if w.process.returncode is None:
-                w.process.kill()
-            await w.process.wait()
+            await w.end()
 
     # Every process converged to the same anchor space, which is also what a restart loads.
     async with AnchorStore(StoreConfig(mongo_uri, database=database_name)) as fresh:
