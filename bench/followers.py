@@ -161,7 +161,7 @@ async def follower(uri: str, database: str, poll_s: float) -> None:
         head = int(await asyncio.to_thread(sys.stdin.readline))
         while store.revision < head:
             moved.clear()
-            await asyncio.wait_for(moved.wait(), timeout=30.0)
+            await asyncio.wait_for(moved.wait(), timeout=300.0)
         print(json.dumps({"delays": delays, "following": store.following}), flush=True)
 
 
