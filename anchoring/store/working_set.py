@@ -78,6 +78,7 @@ class CommitStats:
     retries: int = 0  # appends that lost the race for a sequence number
     rebased: int = 0  # updates re-applied on a newer revision
     refused: int = 0  # commits refused for a stale revision
+    vanished: int = 0  # rebasable updates dropped: their anchor was deleted meanwhile
 
 
 class WorkingSet:
@@ -266,8 +267,14 @@ class WorkingSet:
                 kinds.append((write, write.symbol, None))
             else:
                 new = self._resolve_update(write, pending)
+                if new is None:  # deleted meanwhile: a frame's update of it has no object
+                    self.stats.vanished += 1
+                    continue
+                if new.symbol in pending:  # merged into an anchor written earlier in the batch
+                    kinds = [(w, s, new if s == new.symbol else a) for w, s, a in kinds]
+                else:
+                    kinds.append((write, new.symbol, new))
                 pending[new.symbol] = new
-                kinds.append((write, new.symbol, new))
         written = [a for _, _, a in kinds if a is not None]
         for hook in self._hooks:
             written = hook(written)
@@ -295,10 +302,19 @@ class WorkingSet:
             batch.lease,
         )
 
-    def _resolve_update(self, write: Write, pending: dict[str, Anchor]) -> Anchor:
+    def _resolve_update(self, write: Write, pending: dict[str, Anchor]) -> Anchor | None:
+        """The state an update writes: as given, rebased on a newer revision, or ``None``
+        when a rebasable update's anchor was deleted meanwhile.
+
+        Raises:
+            AnchorNotFoundError: the anchor does not exist (and the update has no rebase).
+            ConflictError: the update is stale and has no rebase.
+        """
         assert write.anchor is not None
         current = self.index.get(write.symbol)
         if current is None:
+            if write.rebase is not None and write.symbol in self._revs:
+                return None
             raise AnchorNotFoundError(write.symbol)
         stale = current.symbol != write.symbol or current.rev != write.base
         if current.symbol in pending:  # merged into an anchor this batch writes already

@@ -7,6 +7,7 @@ from collections.abc import Callable
 import pytest
 
 from anchoring.errors import (
+    AnchorNotFoundError,
     ConflictError,
     DuplicateFrameError,
     DuplicateSymbolError,
@@ -170,3 +171,48 @@ async def test_an_expired_lease_is_taken_over_with_a_new_epoch(
     await a.catch_up()
     with pytest.raises(PartitionLeaseError):  # the old holder is fenced off
         await a.apply(WriteBatch(partition="kitchen", frame=1.0).create(make_anchor("cup-1")))
+
+
+def _recolour(color: str) -> Callable[[Anchor], Anchor]:
+    def apply(anchor: Anchor) -> Anchor:
+        return anchor.replace(color=color)
+
+    return apply
+
+
+async def test_a_rebasable_update_of_an_anchor_deleted_meanwhile_is_dropped(
+    make_anchor: MakeAnchor,
+) -> None:
+    space = MemorySpace()
+    cup1 = await space.create(make_anchor("cup-1"))
+    cup2 = await space.create(make_anchor("cup-2"))
+    await space.delete("cup-2")  # between a frame's matching and its commit
+    frame = WriteBatch()
+    frame.update(cup1.replace(color="blue"), rebase=_recolour("blue"))
+    frame.update(cup2.replace(color="blue"), rebase=_recolour("blue"))
+    changes = await space.apply(frame)
+    assert [c.symbol for c in changes] == ["cup-1"]
+    assert space.stats.vanished == 1
+    with pytest.raises(AnchorNotFoundError):  # without a rebase it is the caller's mistake
+        await space.update(cup2.replace(color="green"))
+
+
+async def test_two_updates_that_land_on_one_keeper_make_one_write(
+    make_anchor: MakeAnchor,
+) -> None:
+    space = MemorySpace()
+    keeper = await space.create(make_anchor("cup-1", position=(0.0, 0.0, 0.8)))
+    other = await space.create(make_anchor("cup-2"))
+    await space.merge("cup-1", ["cup-2"])
+
+    def move(anchor: Anchor) -> Anchor:
+        return anchor.replace(position=(1.0, 0.0, 0.8))
+
+    frame = WriteBatch()
+    frame.update(keeper.replace(color="blue"), rebase=_recolour("blue"))
+    frame.update(move(other), rebase=move)
+    changes = await space.apply(frame)
+    assert [c.symbol for c in changes] == ["cup-1"]
+    final = space.index.get("cup-1")
+    assert final is not None
+    assert (final.color, final.position, final.rev) == ("blue", (1.0, 0.0, 0.8), 3)
