@@ -47,6 +47,9 @@ class Op:
     rev: int
     anchor: Anchor | None = None
     merged_into: str | None = None
+    # How many observations this put appended to the history of revision ``rev - 1`` (its
+    # whole history is that one's plus these, trimmed); -1 when it rewrote the history.
+    appended: int = -1
 
 
 @dataclass(frozen=True, slots=True)

@@ -30,11 +30,12 @@ is never mistaken for a lost race, nor the other way round.
 from __future__ import annotations
 
 import asyncio
+import dataclasses
 import logging
 import time
 import uuid
 import warnings
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from typing import Any, Final
 
 from anchoring.errors import (
@@ -42,7 +43,15 @@ from anchoring.errors import (
     StoreUnavailableError,
     StoreWriteError,
 )
-from anchoring.store.codec import decode_anchor, encode_anchor, from_datetime, to_datetime
+from anchoring.model import Anchor
+from anchoring.store.codec import (
+    decode_anchor,
+    decode_observation,
+    encode_anchor,
+    encode_observation,
+    from_datetime,
+    to_datetime,
+)
 from anchoring.store.driver import DUPLICATE_KEY, TRANSIENT, call
 from anchoring.store.log import Commit, Lease, Op, OpKind, SequenceTakenError
 
@@ -56,6 +65,9 @@ log = logging.getLogger(__name__)
 LOG: Final = "anchor_log"
 BLOCKS: Final = "symbol_blocks"
 META: Final = "anchor_log_meta"
+RECENT: Final = "anchor_log_recent"
+RECENT_KEEP: Final = 256  # commits kept in RECENT
+RECENT_TRIM_EVERY: Final = 32  # commits between two trims of RECENT
 
 
 def log_key(seq: int) -> str:
@@ -94,6 +106,52 @@ def encode_commit(commit: Commit, cid: str) -> dict[str, Any]:
             "expires": float(lease.expires),
         }
     return doc
+
+
+def encode_recent(commit: Commit, cid: str) -> dict[str, Any]:
+    """The commit as followers read it: a put that appended observations carries those
+    (``tail``) instead of the whole history, which a follower at ``rev - 1`` has already
+    (a 64-entry history is ~90 % of an anchor document)."""
+    doc = encode_commit(commit, cid)
+    for op, entry in zip(commit.ops, doc["ops"], strict=True):
+        if op.appended >= 0 and op.anchor is not None:
+            history = op.anchor.history
+            entry["tail"] = (
+                [encode_observation(o) for o in history[len(history) - op.appended :]]
+                if op.appended
+                else []
+            )
+            entry["doc"]["history"] = []
+    return doc
+
+
+def decode_recent(
+    doc: Mapping[str, Any], current: Callable[[str], Anchor | None], history_limit: int
+) -> Commit | None:
+    """A commit of ``anchor_log_recent`` on the state of a follower that applied every
+    commit before it; ``None`` when the follower's state does not fit a delta (read the
+    commit from the log instead).
+
+    Raises:
+        InvalidAnchorError: the document is not a commit of this format.
+    """
+    commit = decode_commit(doc)
+    ops = []
+    for op, entry in zip(commit.ops, doc.get("ops", ()), strict=True):
+        tail = entry.get("tail")
+        if tail is None or op.anchor is None:
+            ops.append(op)
+            continue
+        previous = current(op.symbol)
+        if previous is None or previous.symbol != op.symbol or previous.rev != op.rev - 1:
+            return None
+        try:
+            added = tuple(decode_observation(o) for o in tail)
+        except (KeyError, TypeError, ValueError) as exc:
+            raise InvalidAnchorError(f"invalid commit {doc.get('_id')!r}: {exc}") from exc
+        history = (*previous.history, *added)[-history_limit:] if history_limit > 0 else ()
+        ops.append(dataclasses.replace(op, anchor=op.anchor.replace(history=history)))
+    return dataclasses.replace(commit, ops=tuple(ops))
 
 
 def decode_commit(doc: Mapping[str, Any]) -> Commit:
@@ -189,7 +247,6 @@ class MongoLog:
         self.db = db
         self.symbols = MongoSymbols(db, holder)
         self.write_deadline_s = write_deadline_s
-        self.appended_bytes = 0
 
     @property
     def _log(self) -> Any:
@@ -205,9 +262,11 @@ class MongoLog:
             attempt += 1
             try:
                 await self._log.insert_one(doc)
+                await self._publish(commit, cid)
                 return
             except mongo_errors.DuplicateKeyError as exc:
                 if attempt > 1 and await self._is_ours(commit.seq, cid):
+                    await self._publish(commit, cid)
                     return  # the earlier attempt went in; its acknowledgement was lost
                 raise SequenceTakenError(f"commit {commit.seq} exists") from exc
             except TRANSIENT as exc:
@@ -220,6 +279,30 @@ class MongoLog:
                 raise StoreWriteError(f"the anchor database refused a commit: {exc}") from exc
             await asyncio.sleep(delay)
             delay = min(delay * 2, 1.0)
+
+    async def _publish(self, commit: Commit, cid: str) -> None:
+        """Copy a durable commit into ``anchor_log_recent`` for the followers (best effort:
+        a follower that misses it reads the commit from the log), and trim that collection.
+        On FerretDB every read scans its collection, so followers read this small one."""
+        recent = self.db[RECENT]
+        try:
+            await recent.insert_one(encode_recent(commit, cid))
+            if commit.seq % RECENT_TRIM_EVERY == 0:
+                floor = log_key(max(commit.seq - RECENT_KEEP, 0))
+                await recent.delete_many({"_id": {"$lt": floor}})
+        except mongo_errors.PyMongoError as exc:
+            log.warning("commit %d not copied for the followers: %s", commit.seq, exc)
+
+    async def read_recent(self, after: int) -> list[dict[str, Any]]:
+        """The documents of ``anchor_log_recent`` after commit ``after``, in order.
+
+        Raises:
+            StoreUnavailableError: the database is unreachable.
+        """
+        query = {"_id": {"$gt": log_key(after)}}
+        docs = await call(lambda: self.db[RECENT].find(query).to_list(None))
+        docs.sort(key=lambda d: str(d["_id"]))
+        return docs
 
     async def _is_ours(self, seq: int, cid: str) -> bool:
         doc = await call(lambda: self._log.find_one({"_id": log_key(seq)}, {"cid": 1}))

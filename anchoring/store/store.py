@@ -36,7 +36,15 @@ from anchoring.store.driver import call
 from anchoring.store.index import AnchorIndex
 from anchoring.store.journal import JOURNAL, JournalOp, replay
 from anchoring.store.log import Commit, OpKind
-from anchoring.store.mongo_log import BLOCKS, LOG, META, MongoLog, decode_commit
+from anchoring.store.mongo_log import (
+    BLOCKS,
+    LOG,
+    META,
+    RECENT,
+    MongoLog,
+    decode_commit,
+    decode_recent,
+)
 from anchoring.store.working_set import WorkingSet
 
 with warnings.catch_warnings():
@@ -53,7 +61,7 @@ ANCHORS: Final = "anchors"  # legacy snapshot (read at start, never written)
 COUNTERS: Final = "symbol_counters"  # legacy symbol counters (read at start)
 IDLE_AFTER_S: Final = 2.0  # no commit of another process for this long: poll less often
 IDLE_POLLS: Final = 5  # at most this many poll intervals between polls when idle
-READ_AHEAD: Final = 8  # commits looked up at once after a hit
+PROBE_EVERY_S: Final = 1.0  # how often an idle follower also looks in the log itself
 
 
 @dataclass(frozen=True, slots=True)
@@ -182,7 +190,7 @@ class AnchorStore(WorkingSet):
         Raises:
             StoreUnavailableError: the database is unreachable.
         """
-        for name in (LOG, META, BLOCKS, ANCHORS, JOURNAL, COUNTERS):
+        for name in (LOG, RECENT, META, BLOCKS, ANCHORS, JOURNAL, COUNTERS):
             await call(lambda name=name: self.db.drop_collection(name))  # type: ignore[misc]
         await call(self._ensure_indexes)
         await self._load()
@@ -231,19 +239,21 @@ class AnchorStore(WorkingSet):
         assert self._mongo_log is not None
         mongo_log = self._mongo_log
         delay = self.config.follow_poll_s
-        last_ok = last_commit = time.monotonic()
+        last_ok = last_commit = last_probe = time.monotonic()
         last_warned = 0.0
-        ahead = 1
         while self._following():
             try:
-                commit = await mongo_log.read(self.revision + 1)
-                if commit is None and time.monotonic() - last_ok > self.config.retention_s / 2:
-                    await self._resync()  # may have missed compacted commits while away
-                last_ok = time.monotonic()
-                # Lagging behind (the last look-ahead found all it asked for): look
-                # further ahead at once next time.
-                more = await mongo_log.read_run(commit.seq + 1, ahead) if commit else []
-                ahead = min(READ_AHEAD, 2 * ahead) if len(more) == ahead else 1
+                docs = await mongo_log.read_recent(self.revision)
+                now = time.monotonic()
+                if not docs and now - last_probe > PROBE_EVERY_S:
+                    # A writer that died between its commit and the copy for the
+                    # followers leaves it only in the log: look there now and then.
+                    last_probe = now
+                    docs = [] if await mongo_log.read(self.revision + 1) is None else [{}]
+                    if now - last_ok > self.config.retention_s / 2:
+                        await self._resync()  # may have missed compacted commits while away
+                last_ok = now
+                applied = await self._apply_recent(docs) if docs else 0
             except StoreUnavailableError as exc:
                 if time.monotonic() - last_warned > 10.0:  # not at every retry
                     last_warned = time.monotonic()
@@ -252,23 +262,43 @@ class AnchorStore(WorkingSet):
                 continue
             except InvalidAnchorError as exc:
                 log.error("cannot read commit %d: %s", self.revision + 1, exc)
-                delay, commit = 1.0, None
+                await asyncio.sleep(1.0)
+                continue
             except StoreError as exc:  # the client was closed under the follower
                 if not self._following():
                     return
                 log.error("cannot follow the anchor log: %s", exc)
-                delay, commit = 1.0, None
-            if commit is None:
-                await asyncio.sleep(delay)
-                if time.monotonic() - last_commit > IDLE_AFTER_S:
-                    # Nothing for a while: poll less often, up to IDLE_POLLS times slower.
-                    delay = min(delay * 1.25, self.config.follow_poll_s * IDLE_POLLS)
+                await asyncio.sleep(1.0)
                 continue
-            last_commit = time.monotonic()
-            delay = self.config.follow_poll_s
-            async with self._lock:
-                for each in (commit, *more):
-                    self.receive(each)  # a no-op when this process appended it meanwhile
+            if applied:
+                last_commit = time.monotonic()
+                delay = self.config.follow_poll_s
+                continue
+            await asyncio.sleep(delay)
+            if time.monotonic() - last_commit > IDLE_AFTER_S:
+                # Nothing for a while: poll less often, up to IDLE_POLLS times slower.
+                delay = min(delay * 1.25, self.config.follow_poll_s * IDLE_POLLS)
+
+    async def _apply_recent(self, docs: list[dict[str, Any]]) -> int:
+        """Apply the followers' copies of new commits in order; a commit that is missing
+        there, or does not fit this state as a delta, is read from the log. Returns how
+        many commits were applied."""
+        assert self._mongo_log is not None
+        by_seq = {int(d["seq"]): d for d in docs if "seq" in d}
+        applied = 0
+        async with self._lock:
+            while True:
+                seq = self.revision + 1
+                doc = by_seq.get(seq)
+                commit = decode_recent(doc, self.index.get, self.history_limit) if doc else None
+                if commit is None:
+                    commit = await self._mongo_log.read(seq)
+                if commit is None:
+                    return applied
+                if self.receive(commit):
+                    applied += 1
+                if not by_seq or seq >= max(by_seq):
+                    return applied
 
     def _following(self) -> bool:
         return not self._closing

@@ -290,8 +290,12 @@ class WorkingSet:
                 anchor = anchor.replace(history=anchor.history[-self.history_limit :], rev=rev)
             elif anchor.rev != rev:
                 anchor = anchor.replace(rev=rev)
-            kind = OpKind.CREATE if write.kind is WriteKind.CREATE else OpKind.PUT
-            ops.append(Op(kind, symbol, rev, anchor))
+            if write.kind is WriteKind.CREATE:
+                ops.append(Op(OpKind.CREATE, symbol, rev, anchor))
+                continue
+            previous = self.index.get(symbol)
+            appended = _appended(previous, anchor, self.history_limit) if previous else -1
+            ops.append(Op(OpKind.PUT, symbol, rev, anchor, appended=appended))
         return Commit(
             self.revision + 1,
             time.time(),
@@ -576,3 +580,13 @@ def _stored(changes: Sequence[AnchorChange]) -> Anchor:
     stored = changes[0].anchor
     assert stored is not None
     return stored
+
+
+def _appended(old: Anchor, new: Anchor, limit: int, most: int = 4) -> int:
+    """How many observations ``new`` appended to the history of ``old`` (at most ``most``),
+    or -1 when its history is not ``old``'s plus new entries (a merge interleaved them)."""
+    for k in range(most + 1):
+        tail = new.history[len(new.history) - k :] if k else ()
+        if (*old.history, *tail)[-limit:] == new.history:
+            return k
+    return -1
