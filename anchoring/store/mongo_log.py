@@ -66,8 +66,8 @@ LOG: Final = "anchor_log"
 BLOCKS: Final = "symbol_blocks"
 META: Final = "anchor_log_meta"
 RECENT: Final = "anchor_log_recent"
-RECENT_KEEP: Final = 256  # commits kept in RECENT
-RECENT_TRIM_EVERY: Final = 32  # commits between two trims of RECENT
+RECENT_KEEP: Final = 24  # commits kept in RECENT (FerretDB scans it on every read)
+RECENT_TRIM_EVERY: Final = 8  # commits between two trims of RECENT
 
 
 def log_key(seq: int) -> str:
