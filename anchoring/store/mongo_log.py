@@ -71,8 +71,8 @@ LOG: Final = "anchor_log"
 BLOCKS: Final = "symbol_blocks"
 META: Final = "anchor_log_meta"
 RECENT: Final = "anchor_log_recent"
-RECENT_KEEP: Final = 24  # commits kept in RECENT (FerretDB scans it on every read)
-RECENT_TRIM_EVERY: Final = 8  # commits between two trims of RECENT
+RECENT_KEEP: Final = 6  # commits kept in RECENT (FerretDB scans it on every read: ~0.2 ms a KB)
+RECENT_TRIM_EVERY: Final = 2  # commits between two trims of RECENT
 
 
 def log_key(seq: int) -> str:
