@@ -19,7 +19,7 @@ Layout (what was measured on FerretDB v1.24.2 / SQLite decides it):
   number 5 of ``cup``. An insert of an existing ``_id`` fails atomically on MongoDB and
   FerretDB alike (``findAndModify`` with ``$inc`` does not: measured, 300 concurrent
   increments from 3 clients gave 103 distinct values), so symbols never collide.
-* ``anchor_log_recent`` — a copy of the newest 24-32 commits for the followers, where a put
+* ``anchor_log_recent`` — a copy of the newest 6-8 commits for the followers, where a put
   that appended observations carries only those (``tail``) instead of the whole history:
   FerretDB scans a collection on every read, even by ``_id`` (measured: 600 ms at 200 frame
   commits in ``anchor_log``), so followers read this small one with one query a poll. A
