@@ -120,11 +120,23 @@ def _broken(path: tuple[Any, ...], value: Any) -> dict[str, Any]:
         ),
         (("header", "frame_id"), 3, "header.frame_id: expected a string"),
         (("header", "stamp"), "noon", "header.stamp"),
+        (("partition",), 7, "partition: expected a string"),
+        (("partition",), "x" * 201, "at most 200 characters"),
     ],
 )
 def test_invalid_messages_name_the_field(path: tuple[Any, ...], value: Any, message: str) -> None:
     with pytest.raises(InvalidAnchorError, match=message):
         decode_message(_broken(path, value))
+
+
+@pytest.mark.parametrize(("partition", "expected"), [(None, ""), (" kitchen ", "kitchen")])
+def test_a_message_may_name_its_partition(partition: str | None, expected: str) -> None:
+    doc = _message()
+    if partition is not None:
+        doc["partition"] = partition
+    assert decode_message(doc).partition == expected
+    encoded = encode_message(decode_message(doc).percepts, stamp=1.0, partition=expected)
+    assert decode_message(encoded).partition == expected
 
 
 def test_not_an_object() -> None:
