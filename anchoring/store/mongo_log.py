@@ -53,7 +53,6 @@ from anchoring.store.codec import (
     decode_anchor,
     decode_observation,
     encode_anchor,
-    encode_observation,
     from_datetime,
     to_datetime,
 )
@@ -113,21 +112,20 @@ def encode_commit(commit: Commit, cid: str) -> dict[str, Any]:
     return doc
 
 
-def encode_recent(commit: Commit, cid: str) -> dict[str, Any]:
-    """The commit as followers read it: a put that appended observations carries those
-    (``tail``) instead of the whole history, which a follower at ``rev - 1`` has already
-    (a 64-entry history is ~90 % of an anchor document)."""
-    doc = encode_commit(commit, cid)
-    for op, entry in zip(commit.ops, doc["ops"], strict=True):
-        if op.appended >= 0 and op.anchor is not None:
-            history = op.anchor.history
-            entry["tail"] = (
-                [encode_observation(o) for o in history[len(history) - op.appended :]]
-                if op.appended
-                else []
-            )
-            entry["doc"]["history"] = []
-    return doc
+def encode_recent(commit: Commit, log_doc: Mapping[str, Any]) -> dict[str, Any]:
+    """The commit as followers read it, made from its log document ``log_doc`` (nothing is
+    encoded twice): a put that appended observations carries those (``tail``) instead of
+    the whole history, which a follower at ``rev - 1`` has already (a 64-entry history is
+    ~90 % of an anchor document)."""
+    ops = []
+    for op, entry in zip(commit.ops, log_doc["ops"], strict=True):
+        if op.appended < 0 or op.anchor is None:
+            ops.append(entry)
+            continue
+        history = entry["doc"]["history"]
+        tail = history[len(history) - op.appended :] if op.appended else []
+        ops.append({**entry, "doc": {**entry["doc"], "history": []}, "tail": tail})
+    return {**log_doc, "ops": ops}
 
 
 def decode_recent(
@@ -267,11 +265,11 @@ class MongoLog:
             attempt += 1
             try:
                 await self._log.insert_one(doc)
-                await self._publish(commit, cid)
+                await self._publish(commit, doc)
                 return
             except mongo_errors.DuplicateKeyError as exc:
                 if attempt > 1 and await self._is_ours(commit.seq, cid):
-                    await self._publish(commit, cid)
+                    await self._publish(commit, doc)
                     return  # the earlier attempt went in; its acknowledgement was lost
                 raise SequenceTakenError(f"commit {commit.seq} exists") from exc
             except TRANSIENT as exc:
@@ -285,13 +283,13 @@ class MongoLog:
             await asyncio.sleep(delay)
             delay = min(delay * 2, 1.0)
 
-    async def _publish(self, commit: Commit, cid: str) -> None:
+    async def _publish(self, commit: Commit, log_doc: dict[str, Any]) -> None:
         """Copy a durable commit into ``anchor_log_recent`` for the followers (best effort:
         a follower that misses it reads the commit from the log), and trim that collection.
         On FerretDB every read scans its collection, so followers read this small one."""
         recent = self.db[RECENT]
         try:
-            await recent.insert_one(encode_recent(commit, cid))
+            await recent.insert_one(encode_recent(commit, log_doc))
             if commit.seq % RECENT_TRIM_EVERY == 0:
                 floor = log_key(max(commit.seq - RECENT_KEEP, 0))
                 await recent.delete_many({"_id": {"$lt": floor}})

@@ -245,15 +245,18 @@ class AnchorStore(WorkingSet):
             try:
                 docs = await mongo_log.read_recent(self.revision)
                 now = time.monotonic()
-                if not docs and now - last_probe > PROBE_EVERY_S:
+                applied = 0
+                if docs:
+                    applied = await self._apply_recent(docs)
+                elif now - last_probe > PROBE_EVERY_S:
                     # A writer that died between its commit and the copy for the
-                    # followers leaves it only in the log: look there now and then.
+                    # followers leaves it only in the log: look there now and then
+                    # (with no copies, _apply_recent reads the log).
                     last_probe = now
-                    docs = [] if await mongo_log.read(self.revision + 1) is None else [{}]
                     if now - last_ok > self.config.retention_s / 2:
                         await self._resync()  # may have missed compacted commits while away
+                    applied = await self._apply_recent([])
                 last_ok = now
-                applied = await self._apply_recent(docs) if docs else 0
             except StoreUnavailableError as exc:
                 if time.monotonic() - last_warned > 10.0:  # not at every retry
                     last_warned = time.monotonic()

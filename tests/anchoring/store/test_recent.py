@@ -27,8 +27,9 @@ async def test_a_delta_rebuilds_the_writers_state_on_the_followers(
         seen = ball.observe(Observation(float(step), (float(step), 0.0, 0.0)), history_limit=3)
         ball = await writer.update(seen)
         (commit,) = [c for c in log.commits() if c.seq == writer.revision]
-        recent = bson.decode(bson.encode(encode_recent(commit, "cid")))
-        full = bson.decode(bson.encode(encode_commit(commit, "cid")))
+        log_doc = encode_commit(commit, "cid")
+        recent = bson.decode(bson.encode(encode_recent(commit, log_doc)))
+        full = bson.decode(bson.encode(log_doc))
         assert recent["ops"][0]["doc"]["history"] == []  # only the new observation travels
         assert len(recent["ops"][0]["tail"]) == 1
         assert len(bson.encode(recent)) < len(bson.encode(full))
@@ -51,7 +52,8 @@ async def test_a_delta_that_does_not_fit_the_followers_state_is_refused(
     await writer.update(ball.observe(Observation(2.0, (2.0, 0.0, 0.0)), history_limit=64))
     behind = MemorySpace(log=MemoryLog(), origin="f")  # has seen only the create
     behind.load([log.commits()[0].ops[0].anchor])  # type: ignore[list-item]
-    last = encode_recent(log.commits()[-1], "cid")
+    last_commit = log.commits()[-1]
+    last = encode_recent(last_commit, encode_commit(last_commit, "cid"))
     assert decode_recent(last, behind.index.get, 64) is None  # read the log instead
 
 
@@ -61,7 +63,8 @@ async def test_a_merged_history_travels_whole(make_anchor: Callable[..., Anchor]
     await space.create(make_anchor("cup-1", t=1.0))
     await space.create(make_anchor("cup-2", t=0.5))  # its observation goes first
     await space.merge("cup-1", ["cup-2"])
-    doc = encode_recent(log.commits()[-1], "cid")
+    merge = log.commits()[-1]
+    doc = encode_recent(merge, encode_commit(merge, "cid"))
     keeper = doc["ops"][0]
     assert "tail" not in keeper
     assert len(keeper["doc"]["history"]) == 2
