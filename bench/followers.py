@@ -126,32 +126,37 @@ async def writer(uri: str, database: str, frames: int) -> None:
     from anchoring.store import AnchorStore, StoreConfig
 
     rng = np.random.default_rng(1)
+    committed: dict[str, float] = {}
+
+    def heard(changes: Any) -> None:
+        # The writer's own listener runs when the commit is acknowledged: the start of the
+        # delay a follower sees (the frame stamp would add the writer's processing time).
+        committed.setdefault(str(store.revision), time.time())
+
     async with AnchorStore(StoreConfig(uri, database=database, origin="writer")) as store:
+        store.add_listener(heard)
         manager = AnchorManager(store)
         print(json.dumps({"ready": store.revision}), flush=True)
         sys.stdin.readline()
-        t = time.time()
+        late = 0
         for _ in range(frames):
             start = time.monotonic()
-            t += 1 / 30
-            await manager.process([percept(i, rng) for i in range(10)], t)
-            await asyncio.sleep(max(0.0, 1 / 30 - (time.monotonic() - start)))
-        print(json.dumps({"done": store.revision}), flush=True)
+            await manager.process([percept(i, rng) for i in range(10)], time.time())
+            spare = 1 / 30 - (time.monotonic() - start)
+            late += spare < 0
+            await asyncio.sleep(max(0.0, spare))
+        done = {"done": store.revision, "committed": committed, "late": late}
+        print(json.dumps(done), flush=True)
 
 
 async def follower(uri: str, database: str, poll_s: float) -> None:
-    from anchoring.store import AnchorChange, AnchorStore, StoreConfig
+    from anchoring.store import AnchorStore, StoreConfig
 
-    delays: list[float] = []
-    seen: set[float] = set()
+    heard_at: dict[str, float] = {}
     moved = asyncio.Event()
 
     def heard(changes: Any) -> None:
-        now = time.time()
-        first: AnchorChange = changes[0]
-        if first.t not in seen:  # one delay per commit
-            seen.add(first.t)
-            delays.append(now - first.t)
+        heard_at.setdefault(str(store.revision), time.time())  # one time per commit
         moved.set()
 
     config = StoreConfig(uri, database=database, follow_poll_s=poll_s)
@@ -162,7 +167,7 @@ async def follower(uri: str, database: str, poll_s: float) -> None:
         while store.revision < head:
             moved.clear()
             await asyncio.wait_for(moved.wait(), timeout=300.0)
-        print(json.dumps({"delays": delays, "following": store.following}), flush=True)
+        print(json.dumps({"heard": heard_at, "following": store.following}), flush=True)
 
 
 def spawn(*args: str) -> subprocess.Popen[str]:
@@ -195,13 +200,16 @@ def visibility(uri: str, frames: int, poll_s: float) -> list[dict[str, float]]:
     for f in followers:
         read(f)
     send(w, "go")
-    head = read(w)["done"]
+    done = read(w)
+    head, committed = done["done"], done["committed"]
     rows = []
     for f in followers:
         send(f, str(head))
-        delays = np.array(read(f)["delays"]) * 1000
+        heard = read(f)["heard"]
+        delays = np.array([heard[k] - committed[k] for k in committed if k in heard]) * 1000
         rows.append(
             {
+                "late": done["late"],
                 "commits": len(delays),
                 "p50": float(np.percentile(delays, 50)),
                 "p99": float(np.percentile(delays, 99)),
@@ -245,6 +253,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--frames", type=int, default=300)
     parser.add_argument("--before", help="also measure the writes per frame of this revision")
     parser.add_argument("--poll-ms", type=float, default=20.0)
+    parser.add_argument("--no-writes", action="store_true", help="measure the delays only")
     parser.add_argument(
         "--backend",
         choices=["sqlite", "postgresql", "both"],
@@ -267,14 +276,17 @@ def main(argv: list[str] | None = None) -> int:
     sections = []
     for backend in backends:
         with database(backend) as uri:
-            print(f"[{backend}] measuring writes per frame ...", file=sys.stderr)
-            after = asyncio.run(count_writes(uri, f"after_{os.getpid()}", args.frames))
-            before = writes_before(args.before, uri, args.frames) if args.before else None
+            after = before = None
+            if not args.no_writes:
+                print(f"[{backend}] measuring writes per frame ...", file=sys.stderr)
+                after = asyncio.run(count_writes(uri, f"after_{os.getpid()}", args.frames))
+                before = writes_before(args.before, uri, args.frames) if args.before else None
             print(f"[{backend}] measuring visibility delays ...", file=sys.stderr)
             rows = visibility(uri, args.frames, args.poll_ms / 1000)
-        writes: list[list[object]] = [
-            ["this revision", f"{after['commands']:.2f}", f"{after['documents']:.2f}"]
-        ]
+        writes: list[list[object]] = []
+        if after is not None:
+            row = ["this revision", f"{after['commands']:.2f}", f"{after['documents']:.2f}"]
+            writes.append(row)
         if before is not None:
             writes.insert(
                 0,
@@ -284,18 +296,24 @@ def main(argv: list[str] | None = None) -> int:
                     f"{before['documents']:.2f}",
                 ],
             )
-        sections.append(
-            f"### FerretDB v1.24.2 on {backend}\n\n"
-            + table(["code", "write commands / frame", "documents written / frame"], writes)
-            + "\n\n"
-            + table(
-                ["follower", "commits heard", "p50 ms", "p99 ms", "max ms"],
-                [
-                    [i + 1, r["commits"], f"{r['p50']:.1f}", f"{r['p99']:.1f}", f"{r['max']:.1f}"]
-                    for i, r in enumerate(rows)
-                ],
+        section = f"### FerretDB v1.24.2 on {backend}\n\n"
+        if writes:
+            section += (
+                table(["code", "write commands / frame", "documents written / frame"], writes)
+                + "\n\n"
             )
+        section += table(
+            ["follower", "commits heard", "p50 ms", "p99 ms", "max ms"],
+            [
+                [i + 1, r["commits"], f"{r['p50']:.1f}", f"{r['p99']:.1f}", f"{r['max']:.1f}"]
+                for i, r in enumerate(rows)
+            ],
         )
+        section += (
+            f"\n\nThe writer missed the 33 ms frame budget in {rows[0]['late']} of "
+            f"{args.frames} frames."
+        )
+        sections.append(section)
     body = (
         "Writes: frames of 10 re-perceived objects, one new object every 10th frame, "
         "anchored by `AnchorManager` with the semantic layer attached (as in the server); "

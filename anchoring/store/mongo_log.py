@@ -43,6 +43,9 @@ import warnings
 from collections.abc import Callable, Mapping, Sequence
 from typing import Any, Final
 
+import bson
+from bson.binary import Binary
+
 from anchoring.errors import (
     InvalidAnchorError,
     StoreUnavailableError,
@@ -53,6 +56,7 @@ from anchoring.store.codec import (
     decode_anchor,
     decode_observation,
     encode_anchor,
+    encode_observation,
     from_datetime,
     to_datetime,
 )
@@ -69,9 +73,15 @@ log = logging.getLogger(__name__)
 LOG: Final = "anchor_log"
 BLOCKS: Final = "symbol_blocks"
 META: Final = "anchor_log_meta"
-RECENT: Final = "anchor_log_recent"
-RECENT_KEEP: Final = 6  # commits kept in RECENT (FerretDB scans it on every read: ~0.2 ms a KB)
-RECENT_TRIM_EVERY: Final = 2  # commits between two trims of RECENT
+SLOTS: Final = "anchor_log_slots"
+HEADS: Final = "anchor_log_heads"
+RECENT: Final = "anchor_log_recent"  # the followers' copies before slots (dropped with a space)
+SLOT_COUNT: Final = 8  # commits kept in SLOTS, one document each
+
+
+def slot_key(seq: int) -> str:
+    """The ``_id`` of the slot that holds the followers' copy of commit ``seq``."""
+    return f"slot-{seq % SLOT_COUNT}"
 
 
 def log_key(seq: int) -> str:
@@ -79,16 +89,33 @@ def log_key(seq: int) -> str:
     return f"{seq:012d}"
 
 
+def _pack(value: Mapping[str, Any]) -> Binary:
+    return Binary(bson.encode(value))
+
+
+def _unpack(raw: Any, what: str) -> dict[str, Any]:
+    if not isinstance(raw, bytes):
+        raise InvalidAnchorError(f"{what} is not binary")
+    try:
+        return dict(bson.decode(raw))
+    except bson.errors.BSONError as exc:
+        raise InvalidAnchorError(f"{what} is not a BSON document: {exc}") from exc
+
+
 def encode_commit(commit: Commit, cid: str) -> dict[str, Any]:
     ops = []
     for op in commit.ops:
         entry: dict[str, Any] = {"s": op.symbol, "k": op.kind.value, "rev": op.rev}
         if op.anchor is not None:
-            entry["doc"] = encode_anchor(op.anchor, rev=op.rev, updated=commit.t)
+            doc = encode_anchor(op.anchor, rev=op.rev, updated=commit.t)
+            # Opaque BSON, not sub-documents: FerretDB converts every element of every
+            # document it reads or writes (module docs), a blob costs it one element.
+            entry["h"] = _pack({"h": doc.pop("history")})
+            entry["a"] = _pack(doc)
         if op.merged_into:
             entry["into"] = op.merged_into
         ops.append(entry)
-    doc: dict[str, Any] = {
+    doc = {
         "_id": log_key(commit.seq),
         "seq": commit.seq,
         "cid": cid,
@@ -113,19 +140,39 @@ def encode_commit(commit: Commit, cid: str) -> dict[str, Any]:
 
 
 def encode_recent(commit: Commit, log_doc: Mapping[str, Any]) -> dict[str, Any]:
-    """The commit as followers read it, made from its log document ``log_doc`` (nothing is
-    encoded twice): a put that appended observations carries those (``tail``) instead of
-    the whole history, which a follower at ``rev - 1`` has already (a 64-entry history is
-    ~90 % of an anchor document)."""
+    """The commit as followers read it, made from its log document ``log_doc`` (the
+    anchors are not encoded twice): a put that appended observations carries those
+    (``tail``) instead of the whole history, which a follower at ``rev - 1`` has already
+    (a 64-entry history is ~80 % of an anchor document)."""
     ops = []
     for op, entry in zip(commit.ops, log_doc["ops"], strict=True):
         if op.appended < 0 or op.anchor is None:
             ops.append(entry)
             continue
-        history = entry["doc"]["history"]
-        tail = history[len(history) - op.appended :] if op.appended else []
-        ops.append({**entry, "doc": {**entry["doc"], "history": []}, "tail": tail})
+        added = op.anchor.history[len(op.anchor.history) - op.appended :] if op.appended else ()
+        delta = {key: value for key, value in entry.items() if key != "h"}
+        delta["tail"] = _pack({"h": [encode_observation(o) for o in added]})
+        ops.append(delta)
     return {**log_doc, "ops": ops}
+
+
+def _entry_document(entry: Mapping[str, Any]) -> dict[str, Any] | None:
+    """The anchor document of a log entry: packed (``a`` and ``h``), or as sub-documents
+    (``doc``, written before the log was packed)."""
+    if "a" in entry:
+        doc = _unpack(entry["a"], "an anchor")
+        doc["history"] = _unpack(entry["h"], "a history")["h"] if "h" in entry else []
+        return doc
+    raw = entry.get("doc")
+    return dict(raw) if raw is not None else None
+
+
+def _tail(entry: Mapping[str, Any]) -> list[Any] | None:
+    raw = entry.get("tail")
+    if raw is None or isinstance(raw, list):  # a list: written before the log was packed
+        return raw
+    tail: list[Any] = _unpack(raw, "a history tail")["h"]
+    return tail
 
 
 def decode_recent(
@@ -141,7 +188,7 @@ def decode_recent(
     commit = decode_commit(doc)
     ops = []
     for op, entry in zip(commit.ops, doc.get("ops", ()), strict=True):
-        tail = entry.get("tail")
+        tail = _tail(entry)
         if tail is None or op.anchor is None:
             ops.append(op)
             continue
@@ -163,7 +210,7 @@ def decode_commit(doc: Mapping[str, Any]) -> Commit:
         ops = []
         for entry in doc.get("ops", ()):
             kind = OpKind(entry["k"])
-            raw = entry.get("doc")
+            raw = _entry_document(entry)
             anchor = decode_anchor(raw) if raw is not None else None
             if kind is not OpKind.DELETE and anchor is None:
                 raise InvalidAnchorError(f"a {kind.value} without a document")
@@ -284,28 +331,48 @@ class MongoLog:
             delay = min(delay * 2, 1.0)
 
     async def _publish(self, commit: Commit, log_doc: dict[str, Any]) -> None:
-        """Copy a durable commit into ``anchor_log_recent`` for the followers (best effort:
-        a follower that misses it reads the commit from the log), and trim that collection.
-        On FerretDB every read scans its collection, so followers read this small one."""
-        recent = self.db[RECENT]
+        """Copy a durable commit into its slot for the followers, then raise this process's
+        head (best effort: a follower that misses the copy reads the commit from the log).
+
+        Followers poll the heads, a few tiny documents, and read a slot only when a head is
+        past them: both by primary key, the only read FerretDB does not answer with a scan
+        (module docs). The copy goes first, so a follower that sees a head finds its slot.
+        """
         try:
-            await recent.insert_one(encode_recent(commit, log_doc))
-            if commit.seq % RECENT_TRIM_EVERY == 0:
-                floor = log_key(max(commit.seq - RECENT_KEEP, 0))
-                await recent.delete_many({"_id": {"$lt": floor}})
+            copy = {**encode_recent(commit, log_doc), "_id": slot_key(commit.seq)}
+            await self.db[SLOTS].replace_one({"_id": copy["_id"]}, copy, upsert=True)
+            await self.db[HEADS].update_one(
+                {"_id": commit.origin or "-"},
+                {"$max": {"seq": commit.seq}, "$set": {"t": to_datetime(commit.t)}},
+                upsert=True,
+            )
         except mongo_errors.PyMongoError as exc:
             log.warning("commit %d not copied for the followers: %s", commit.seq, exc)
 
-    async def read_recent(self, after: int) -> list[dict[str, Any]]:
-        """The documents of ``anchor_log_recent`` after commit ``after``, in order.
+    async def head(self) -> int:
+        """The newest commit that a process has published (0 when none has).
 
         Raises:
             StoreUnavailableError: the database is unreachable.
         """
-        query = {"_id": {"$gt": log_key(after)}}
-        docs = await call(lambda: self.db[RECENT].find(query).to_list(None))
-        docs.sort(key=lambda d: str(d["_id"]))
-        return docs
+        heads = await call(lambda: self.db[HEADS].find({}, {"seq": 1}).to_list(None))
+        return max((int(h.get("seq", 0)) for h in heads), default=0)
+
+    async def read_recent(self, after: int) -> tuple[int, list[dict[str, Any]]]:
+        """The newest published commit, and the followers' copies of the commits after
+        ``after`` that are still in their slots, in order. A commit in between whose slot
+        was reused is left out: read it from the log.
+
+        Raises:
+            StoreUnavailableError: the database is unreachable.
+        """
+        head = await self.head()
+        docs = []
+        for seq in range(max(after + 1, head - SLOT_COUNT + 1), head + 1):
+            doc = await call(lambda seq=seq: self.db[SLOTS].find_one({"_id": slot_key(seq)}))  # type: ignore[misc]
+            if doc is not None and doc.get("seq") == seq:
+                docs.append(doc)
+        return head, docs
 
     async def _is_ours(self, seq: int, cid: str) -> bool:
         doc = await call(lambda: self._log.find_one({"_id": log_key(seq)}, {"cid": 1}))

@@ -38,9 +38,11 @@ from anchoring.store.journal import JOURNAL, JournalOp, replay
 from anchoring.store.log import Commit, OpKind
 from anchoring.store.mongo_log import (
     BLOCKS,
+    HEADS,
     LOG,
     META,
     RECENT,
+    SLOTS,
     MongoLog,
     decode_commit,
     decode_recent,
@@ -190,7 +192,7 @@ class AnchorStore(WorkingSet):
         Raises:
             StoreUnavailableError: the database is unreachable.
         """
-        for name in (LOG, RECENT, META, BLOCKS, ANCHORS, JOURNAL, COUNTERS):
+        for name in (LOG, SLOTS, HEADS, RECENT, META, BLOCKS, ANCHORS, JOURNAL, COUNTERS):
             await call(lambda name=name: self.db.drop_collection(name))  # type: ignore[misc]
         await call(self._ensure_indexes)
         await self._load()
@@ -243,11 +245,13 @@ class AnchorStore(WorkingSet):
         last_warned = 0.0
         while self._following():
             try:
-                docs = await mongo_log.read_recent(self.revision)
+                head, docs = await mongo_log.read_recent(self.revision)
                 now = time.monotonic()
                 applied = 0
-                if docs:
+                if head > self.revision:
                     applied = await self._apply_recent(docs)
+                    if not applied:  # the next commit is neither copied nor in the log
+                        await self._resync()
                 elif now - last_probe > PROBE_EVERY_S:
                     # A writer that died between its commit and the copy for the
                     # followers leaves it only in the log: look there now and then

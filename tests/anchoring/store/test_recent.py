@@ -7,9 +7,11 @@ from collections.abc import Callable
 import bson
 import pytest
 
+from anchoring.errors import InvalidAnchorError
 from anchoring.management import MemorySpace
 from anchoring.model import Anchor, Observation
 from anchoring.store import MemoryLog
+from anchoring.store.codec import encode_anchor
 from anchoring.store.mongo_log import decode_commit, decode_recent, encode_commit, encode_recent
 
 pytestmark = pytest.mark.anyio
@@ -30,8 +32,9 @@ async def test_a_delta_rebuilds_the_writers_state_on_the_followers(
         log_doc = encode_commit(commit, "cid")
         recent = bson.decode(bson.encode(encode_recent(commit, log_doc)))
         full = bson.decode(bson.encode(log_doc))
-        assert recent["ops"][0]["doc"]["history"] == []  # only the new observation travels
-        assert len(recent["ops"][0]["tail"]) == 1
+        (op,) = recent["ops"]
+        assert "h" not in op  # only the new observation travels
+        assert len(bson.decode(op["tail"])["h"]) == 1
         assert len(bson.encode(recent)) < len(bson.encode(full))
         rebuilt = decode_recent(recent, follower.index.get, follower.history_limit)
         assert rebuilt is not None
@@ -67,4 +70,65 @@ async def test_a_merged_history_travels_whole(make_anchor: Callable[..., Anchor]
     doc = encode_recent(merge, encode_commit(merge, "cid"))
     keeper = doc["ops"][0]
     assert "tail" not in keeper
-    assert len(keeper["doc"]["history"]) == 2
+    assert len(bson.decode(keeper["h"])["h"]) == 2
+
+
+async def test_the_log_holds_each_anchor_as_one_opaque_bson_value(
+    make_anchor: Callable[..., Anchor],
+) -> None:
+    """FerretDB converts every element of a document it reads or writes: an anchor with a
+    64-entry history is ~1,000 elements as sub-documents, two as packed BSON."""
+    log = MemoryLog(retain=True)
+    space = MemorySpace(log=log)
+    cup = await space.create(make_anchor("cup-1", t=1.0))
+    for step in range(2, 10):
+        cup = await space.update(
+            cup.observe(Observation(float(step), (0.1 * step, 0.0, 0.0)), history_limit=64)
+        )
+    commit = log.commits()[-1]
+    doc = bson.decode(bson.encode(encode_commit(commit, "cid")))
+    (op,) = doc["ops"]
+    assert set(op) == {"s", "k", "rev", "a", "h"}
+    assert isinstance(op["a"], bytes)
+    assert isinstance(op["h"], bytes)
+    decoded = decode_commit(doc).ops[0].anchor
+    assert decoded is not None
+    assert decoded.history == cup.history
+    assert decoded.rev == cup.rev
+
+
+def test_a_commit_written_before_the_log_was_packed_still_reads(
+    make_anchor: Callable[..., Anchor],
+) -> None:
+    cup = make_anchor("cup-1", t=1.0)
+    legacy = {
+        "_id": "000000000001",
+        "seq": 1,
+        "t": 1.0,
+        "ops": [
+            {"s": "cup-1", "k": "create", "rev": 1, "doc": encode_anchor(cup, rev=1, updated=1.0)}
+        ],
+    }
+    (op,) = decode_commit(legacy).ops
+    assert op.anchor is not None
+    assert op.anchor.history == cup.history
+
+
+@pytest.mark.parametrize(
+    ("entry", "message"),
+    [
+        ({"a": "not binary"}, "an anchor is not binary"),
+        ({"a": b"\x05\x00\x00\x00"}, "not a BSON document"),
+    ],
+)
+def test_a_packed_entry_that_cannot_be_read_is_named(
+    entry: dict[str, object], message: str
+) -> None:
+    doc = {
+        "_id": "000000000001",
+        "seq": 1,
+        "t": 1.0,
+        "ops": [{"s": "cup-1", "k": "put", "rev": 2, **entry}],
+    }
+    with pytest.raises(InvalidAnchorError, match=message):
+        decode_commit(doc)

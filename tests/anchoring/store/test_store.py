@@ -148,9 +148,9 @@ async def test_set_hypernyms_updates_every_anchor_of_a_synset(
             "milk-2",
             "milk-3",
         ]
-    # The field is queryable in MongoDB itself, in the commits that wrote it.
-    await store.create(make_anchor("milk-4", synset="milk.n.01", hypernyms=path))
-    assert await store.db[LOG].count_documents({"ops.doc.hypernyms": "dairy_product.n.01"}) == 2
+    # The commits that wrote an anchor are found in MongoDB itself by its symbol (the
+    # anchor inside is packed BSON: mongo_log module docs).
+    assert await store.db[LOG].count_documents({"symbols": "milk-2"}) == 2
 
 
 async def test_every_change_is_one_commit_and_compaction_keeps_the_state(
