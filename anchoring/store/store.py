@@ -63,7 +63,8 @@ ANCHORS: Final = "anchors"  # legacy snapshot (read at start, never written)
 COUNTERS: Final = "symbol_counters"  # legacy symbol counters (read at start)
 IDLE_AFTER_S: Final = 2.0  # no commit of another process for this long: poll less often
 IDLE_POLLS: Final = 5  # at most this many poll intervals between polls when idle
-PROBE_EVERY_S: Final = 1.0  # how often an idle follower also looks in the log itself
+PROBE_EVERY_S: Final = 1.0  # how often an idle follower also looks in the log itself ...
+PROBE_MAX_S: Final = 8.0  # ... at first: each probe that finds nothing doubles the wait
 
 
 @dataclass(frozen=True, slots=True)
@@ -90,8 +91,8 @@ class StoreConfig:
     write_deadline_s: float = 10.0
     history_limit: int = 64
     insert_batch: int = 250
-    compact_after: int = 2000
-    retention_s: float = 60.0
+    compact_after: int = 300
+    retention_s: float = 10.0
     follow_poll_s: float = 0.02
     origin: str | None = None
 
@@ -243,23 +244,29 @@ class AnchorStore(WorkingSet):
         delay = self.config.follow_poll_s
         last_ok = last_commit = last_probe = time.monotonic()
         last_warned = 0.0
+        known_head = 0
+        probe_every = PROBE_EVERY_S
         while self._following():
             try:
                 head, docs = await mongo_log.read_recent(self.revision)
                 now = time.monotonic()
                 applied = 0
+                if head != known_head:
+                    known_head, last_commit, probe_every = head, now, PROBE_EVERY_S
                 if head > self.revision:
-                    applied = await self._apply_recent(docs)
-                    if not applied:  # the next commit is neither copied nor in the log
+                    applied = await self._apply_recent(docs, head)
+                    if not applied and head > self.revision:  # neither copied nor in the log
                         await self._resync()
-                elif now - last_probe > PROBE_EVERY_S:
-                    # A writer that died between its commit and the copy for the
-                    # followers leaves it only in the log: look there now and then
-                    # (with no copies, _apply_recent reads the log).
+                elif now - last_commit > probe_every and now - last_probe > probe_every:
+                    # A writer that died between its commit and publishing it leaves it
+                    # only in the log, until another commit follows it; when the heads
+                    # stand still, look there now and then. Every read of the log costs
+                    # FerretDB a scan of it (mongo_log module docs): never while they move.
                     last_probe = now
                     if now - last_ok > self.config.retention_s / 2:
                         await self._resync()  # may have missed compacted commits while away
-                    applied = await self._apply_recent([])
+                    applied = await self._apply_recent([], None)
+                    probe_every = min(probe_every * 2, PROBE_MAX_S) if not applied else probe_every
                 last_ok = now
             except StoreUnavailableError as exc:
                 if time.monotonic() - last_warned > 10.0:  # not at every retry
@@ -286,15 +293,15 @@ class AnchorStore(WorkingSet):
                 # Nothing for a while: poll less often, up to IDLE_POLLS times slower.
                 delay = min(delay * 1.25, self.config.follow_poll_s * IDLE_POLLS)
 
-    async def _apply_recent(self, docs: list[dict[str, Any]]) -> int:
-        """Apply the followers' copies of new commits in order; a commit that is missing
-        there, or does not fit this state as a delta, is read from the log. Returns how
-        many commits were applied."""
+    async def _apply_recent(self, docs: list[dict[str, Any]], head: int | None) -> int:
+        """Apply the followers' copies of new commits in order, up to ``head`` (``None``:
+        as far as the log goes); a commit that is missing there, or does not fit this state
+        as a delta, is read from the log. Returns how many commits were applied."""
         assert self._mongo_log is not None
         by_seq = {int(d["seq"]): d for d in docs if "seq" in d}
         applied = 0
         async with self._lock:
-            while True:
+            while head is None or self.revision < head:
                 seq = self.revision + 1
                 doc = by_seq.get(seq)
                 commit = decode_recent(doc, self.index.get, self.history_limit) if doc else None
@@ -304,8 +311,7 @@ class AnchorStore(WorkingSet):
                     return applied
                 if self.receive(commit):
                     applied += 1
-                if not by_seq or seq >= max(by_seq):
-                    return applied
+            return applied
 
     def _following(self) -> bool:
         return not self._closing
@@ -373,7 +379,16 @@ class AnchorStore(WorkingSet):
 
     def _maybe_compact(self) -> None:
         running = self._compaction is not None and not self._compaction.done()
-        if len(self._garbage) >= self.config.compact_after and not running:
+        enough = len(self._garbage) >= self.config.compact_after
+        # Garbage is kept in the order it became garbage: when the compact_after-th is past
+        # the retention, so are those before it. Compacting fewer at a time would scan the
+        # whole log for each (FerretDB: mongo_log module docs).
+        if (
+            enough
+            and not running
+            and self._garbage[self.config.compact_after - 1][1]
+            <= (time.time() - self.config.retention_s)
+        ):
             with contextlib.suppress(RuntimeError):  # no running loop (closing)
                 self._compaction = asyncio.get_running_loop().create_task(self.compact())
 
