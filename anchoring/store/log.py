@@ -19,10 +19,14 @@ from __future__ import annotations
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from enum import StrEnum
-from typing import Protocol
+from typing import Final, Protocol
 
 from anchoring.errors import StoreError
 from anchoring.model import Anchor
+
+# Every this many revisions an anchor's whole history is stored again, so that a reader
+# rebuilds an anchor from its newest keyframe and at most this many deltas.
+KEYFRAME_EVERY: Final = 16
 
 
 class SequenceTakenError(StoreError):
@@ -50,6 +54,17 @@ class Op:
     # How many observations this put appended to the history of revision ``rev - 1`` (its
     # whole history is that one's plus these, trimmed); -1 when it rewrote the history.
     appended: int = -1
+
+    @property
+    def is_delta(self) -> bool:
+        """Whether the log stores only the observations this put appended: it appended
+        some or none, and its revision is not a keyframe's (:data:`KEYFRAME_EVERY`)."""
+        return (
+            self.kind is OpKind.PUT
+            and self.anchor is not None
+            and self.appended >= 0
+            and self.rev % KEYFRAME_EVERY != 0
+        )
 
 
 @dataclass(frozen=True, slots=True)

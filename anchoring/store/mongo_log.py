@@ -1,29 +1,22 @@
 """The commit log in MongoDB: the ``anchor_log`` collection, symbol blocks, the follower.
 
-Layout (what was measured on FerretDB v1.24.2 / SQLite decides it):
+Layout (what was measured on FerretDB v1.24.2 / SQLite decides it). FerretDB answers every
+read, even an equality on ``_id``, by parsing each row of the collection (its SQLite
+pushdown is ``json_each`` over the row, which no index serves: ~0.25 ms per 100 KB row), so
+what is read often lives in small collections, and the log is kept small (packed deltas,
+:mod:`anchoring.store.log_codec`; compaction).
 
 * ``anchor_log`` — one document per commit, ``_id`` = the sequence number as a zero-padded
-  string (``"000000000042"``): FerretDB answers an equality lookup on a *string* ``_id``
-  from its primary key (~1-10 ms), but scans the collection for an integer ``_id`` or any
-  range (0.3 ms a document). So following the log is one primary-key lookup of the next
-  number, never a query. A commit document::
-
-      {_id: "000000000042", seq: 42, cid: "<commit id>", t: Date, origin: "host:pid:x",
-       partition?: "kitchen", frame?: 1700000000.5,
-       lease?: {partition, holder, epoch, expires: Date},
-       symbols: ["cup-4", ...],                         # multikey index: fetch by symbol
-       ops: [{s: "cup-4", k: "create" | "put" | "delete", rev: 3,
-              doc?: <anchor document (codec)>, into?: "cup-1"}, ...]}
-
+  string (``"000000000042"``); layout in :mod:`anchoring.store.log_codec`.
+* ``anchor_log_slots`` — the newest 8 commits, each in slot ``seq % 8`` (``_id: "slot-3"``),
+  and ``anchor_log_heads`` — ``{_id: <process>, seq}``, the newest commit each process has
+  published. Followers poll the heads (a few tiny documents), and read a slot only when a
+  head is past them. A commit missing there (its slot reused, or its writer died before
+  publishing it) is read from the log.
 * ``symbol_blocks`` — ``{_id: "cup/5", holder, t}``: the process that inserted it owns the
   number 5 of ``cup``. An insert of an existing ``_id`` fails atomically on MongoDB and
   FerretDB alike (``findAndModify`` with ``$inc`` does not: measured, 300 concurrent
   increments from 3 clients gave 103 distinct values), so symbols never collide.
-* ``anchor_log_recent`` — a copy of the newest 6-8 commits for the followers, where a put
-  that appended observations carries only those (``tail``) instead of the whole history:
-  FerretDB scans a collection on every read, even by ``_id`` (measured: 600 ms at 200 frame
-  commits in ``anchor_log``), so followers read this small one with one query a poll. A
-  commit missing there, or that does not fit the follower's state, is read from the log.
 * ``anchor_log_meta`` — ``{_id: "compacted", seq}``: commits up to ``seq`` may have been
   deleted by compaction (they were superseded); a follower behind it re-reads with a scan.
 
@@ -35,33 +28,21 @@ is never mistaken for a lost race, nor the other way round.
 from __future__ import annotations
 
 import asyncio
-import dataclasses
 import logging
 import time
 import uuid
 import warnings
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Sequence
 from typing import Any, Final
 
-import bson
-from bson.binary import Binary
-
 from anchoring.errors import (
-    InvalidAnchorError,
     StoreUnavailableError,
     StoreWriteError,
 )
-from anchoring.model import Anchor
-from anchoring.store.codec import (
-    decode_anchor,
-    decode_observation,
-    encode_anchor,
-    encode_observation,
-    from_datetime,
-    to_datetime,
-)
+from anchoring.store.codec import to_datetime
 from anchoring.store.driver import DUPLICATE_KEY, TRANSIENT, call
-from anchoring.store.log import Commit, Lease, Op, OpKind, SequenceTakenError
+from anchoring.store.log import Commit, SequenceTakenError
+from anchoring.store.log_codec import CommitDecoder, encode_commit, log_key
 
 with warnings.catch_warnings():
     warnings.simplefilter("ignore")
@@ -82,164 +63,6 @@ SLOT_COUNT: Final = 8  # commits kept in SLOTS, one document each
 def slot_key(seq: int) -> str:
     """The ``_id`` of the slot that holds the followers' copy of commit ``seq``."""
     return f"slot-{seq % SLOT_COUNT}"
-
-
-def log_key(seq: int) -> str:
-    """The ``_id`` of commit ``seq``."""
-    return f"{seq:012d}"
-
-
-def _pack(value: Mapping[str, Any]) -> Binary:
-    return Binary(bson.encode(value))
-
-
-def _unpack(raw: Any, what: str) -> dict[str, Any]:
-    if not isinstance(raw, bytes):
-        raise InvalidAnchorError(f"{what} is not binary")
-    try:
-        return dict(bson.decode(raw))
-    except bson.errors.BSONError as exc:
-        raise InvalidAnchorError(f"{what} is not a BSON document: {exc}") from exc
-
-
-def encode_commit(commit: Commit, cid: str) -> dict[str, Any]:
-    ops = []
-    for op in commit.ops:
-        entry: dict[str, Any] = {"s": op.symbol, "k": op.kind.value, "rev": op.rev}
-        if op.anchor is not None:
-            doc = encode_anchor(op.anchor, rev=op.rev, updated=commit.t)
-            # Opaque BSON, not sub-documents: FerretDB converts every element of every
-            # document it reads or writes (module docs), a blob costs it one element.
-            entry["h"] = _pack({"h": doc.pop("history")})
-            entry["a"] = _pack(doc)
-        if op.merged_into:
-            entry["into"] = op.merged_into
-        ops.append(entry)
-    doc = {
-        "_id": log_key(commit.seq),
-        "seq": commit.seq,
-        "cid": cid,
-        "t": to_datetime(commit.t),
-        "origin": commit.origin,
-        "symbols": [op.symbol for op in commit.ops],
-        "ops": ops,
-    }
-    if commit.partition:
-        doc["partition"] = commit.partition
-    if commit.frame is not None:
-        doc["frame"] = float(commit.frame)
-    if commit.lease is not None:
-        lease = commit.lease
-        doc["lease"] = {
-            "partition": lease.partition,
-            "holder": lease.holder,
-            "epoch": lease.epoch,
-            "expires": float(lease.expires),
-        }
-    return doc
-
-
-def encode_recent(commit: Commit, log_doc: Mapping[str, Any]) -> dict[str, Any]:
-    """The commit as followers read it, made from its log document ``log_doc`` (the
-    anchors are not encoded twice): a put that appended observations carries those
-    (``tail``) instead of the whole history, which a follower at ``rev - 1`` has already
-    (a 64-entry history is ~80 % of an anchor document)."""
-    ops = []
-    for op, entry in zip(commit.ops, log_doc["ops"], strict=True):
-        if op.appended < 0 or op.anchor is None:
-            ops.append(entry)
-            continue
-        added = op.anchor.history[len(op.anchor.history) - op.appended :] if op.appended else ()
-        delta = {key: value for key, value in entry.items() if key != "h"}
-        delta["tail"] = _pack({"h": [encode_observation(o) for o in added]})
-        ops.append(delta)
-    return {**log_doc, "ops": ops}
-
-
-def _entry_document(entry: Mapping[str, Any]) -> dict[str, Any] | None:
-    """The anchor document of a log entry: packed (``a`` and ``h``), or as sub-documents
-    (``doc``, written before the log was packed)."""
-    if "a" in entry:
-        doc = _unpack(entry["a"], "an anchor")
-        doc["history"] = _unpack(entry["h"], "a history")["h"] if "h" in entry else []
-        return doc
-    raw = entry.get("doc")
-    return dict(raw) if raw is not None else None
-
-
-def _tail(entry: Mapping[str, Any]) -> list[Any] | None:
-    raw = entry.get("tail")
-    if raw is None or isinstance(raw, list):  # a list: written before the log was packed
-        return raw
-    tail: list[Any] = _unpack(raw, "a history tail")["h"]
-    return tail
-
-
-def decode_recent(
-    doc: Mapping[str, Any], current: Callable[[str], Anchor | None], history_limit: int
-) -> Commit | None:
-    """A commit of ``anchor_log_recent`` on the state of a follower that applied every
-    commit before it; ``None`` when the follower's state does not fit a delta (read the
-    commit from the log instead).
-
-    Raises:
-        InvalidAnchorError: the document is not a commit of this format.
-    """
-    commit = decode_commit(doc)
-    ops = []
-    for op, entry in zip(commit.ops, doc.get("ops", ()), strict=True):
-        tail = _tail(entry)
-        if tail is None or op.anchor is None:
-            ops.append(op)
-            continue
-        previous = current(op.symbol)
-        if previous is None or previous.symbol != op.symbol or previous.rev != op.rev - 1:
-            return None
-        try:
-            added = tuple(decode_observation(o) for o in tail)
-        except (KeyError, TypeError, ValueError) as exc:
-            raise InvalidAnchorError(f"invalid commit {doc.get('_id')!r}: {exc}") from exc
-        history = (*previous.history, *added)[-history_limit:] if history_limit > 0 else ()
-        ops.append(dataclasses.replace(op, anchor=op.anchor.replace(history=history)))
-    return dataclasses.replace(commit, ops=tuple(ops))
-
-
-def decode_commit(doc: Mapping[str, Any]) -> Commit:
-    """Raises: InvalidAnchorError: the document is not a commit of this format."""
-    try:
-        ops = []
-        for entry in doc.get("ops", ()):
-            kind = OpKind(entry["k"])
-            raw = _entry_document(entry)
-            anchor = decode_anchor(raw) if raw is not None else None
-            if kind is not OpKind.DELETE and anchor is None:
-                raise InvalidAnchorError(f"a {kind.value} without a document")
-            ops.append(
-                Op(kind, str(entry["s"]), int(entry["rev"]), anchor, entry.get("into") or None)
-            )
-        raw_lease = doc.get("lease")
-        lease = (
-            Lease(
-                str(raw_lease["partition"]),
-                str(raw_lease["holder"]),
-                int(raw_lease["epoch"]),
-                float(raw_lease["expires"]),
-            )
-            if raw_lease
-            else None
-        )
-        frame = doc.get("frame")
-        return Commit(
-            seq=int(doc["seq"]),
-            t=from_datetime(doc["t"]),
-            origin=str(doc.get("origin", "")),
-            ops=tuple(ops),
-            partition=str(doc.get("partition", "")),
-            frame=float(frame) if frame is not None else None,
-            lease=lease,
-        )
-    except (KeyError, TypeError, ValueError) as exc:
-        raise InvalidAnchorError(f"invalid commit {doc.get('_id')!r}: {exc}") from exc
 
 
 class MongoSymbols:
@@ -288,14 +111,21 @@ class MongoLog:
     Args:
         db: the anchor-space database.
         holder: this process's name (owner of the symbol blocks it claims).
+        decoder: reads commits on top of the reader's anchors (deltas need them).
         write_deadline_s: how long an append keeps retrying while the database is down.
     """
 
     def __init__(
-        self, db: AsyncDatabase[dict[str, Any]], holder: str, *, write_deadline_s: float = 10.0
+        self,
+        db: AsyncDatabase[dict[str, Any]],
+        holder: str,
+        decoder: CommitDecoder,
+        *,
+        write_deadline_s: float = 10.0,
     ) -> None:
         self.db = db
         self.symbols = MongoSymbols(db, holder)
+        self.decoder = decoder
         self.write_deadline_s = write_deadline_s
 
     @property
@@ -339,7 +169,7 @@ class MongoLog:
         (module docs). The copy goes first, so a follower that sees a head finds its slot.
         """
         try:
-            copy = {**encode_recent(commit, log_doc), "_id": slot_key(commit.seq)}
+            copy = {**log_doc, "_id": slot_key(commit.seq)}
             await self.db[SLOTS].replace_one({"_id": copy["_id"]}, copy, upsert=True)
             await self.db[HEADS].update_one(
                 {"_id": commit.origin or "-"},
@@ -378,25 +208,38 @@ class MongoLog:
         doc = await call(lambda: self._log.find_one({"_id": log_key(seq)}, {"cid": 1}))
         return doc is not None and doc.get("cid") == cid
 
-    async def read(self, seq: int) -> Commit | None:
-        doc = await call(lambda: self._log.find_one({"_id": log_key(seq)}))
-        if doc is None:
-            return None
-        return decode_commit(doc)
-
-    async def read_run(self, first: int, count: int) -> list[Commit]:
-        """The commits ``first .. first + count - 1`` up to the first missing one, looked up
-        concurrently (a follower that fell behind catches up at the database's throughput,
-        not at one round trip per commit).
+    async def read_doc(self, seq: int) -> dict[str, Any] | None:
+        """The document of commit ``seq`` (``None``: not written, or compacted).
 
         Raises:
             StoreUnavailableError: the database is unreachable.
-            InvalidAnchorError: a commit is damaged.
         """
-        found = await asyncio.gather(*(self.read(first + i) for i in range(count)))
+        doc: dict[str, Any] | None = await call(lambda: self._log.find_one({"_id": log_key(seq)}))
+        return doc
+
+    async def read(self, seq: int) -> Commit | None:
+        """Commit ``seq``, on the reader's state as of the commit before it.
+
+        Raises:
+            StoreUnavailableError: the database is unreachable.
+            InvalidAnchorError: the commit is damaged.
+        """
+        doc = await self.read_doc(seq)
+        return self.decoder.decode(doc) if doc is not None else None
+
+    async def read_run(self, first: int, count: int) -> list[Commit]:
+        """The commits ``first .. first + count - 1`` up to the first missing one, with one
+        range query (a follower that fell behind catches up at the database's throughput,
+        not at one round trip per commit; on FerretDB, any read is a scan).
+
+        Raises:
+            StoreUnavailableError: the database is unreachable.
+        """
+        query = {"_id": {"$gte": log_key(first), "$lt": log_key(first + count)}}
+        docs = await call(lambda: self._log.find(query).to_list(None))
         out: list[Commit] = []
-        for commit in found:
-            if commit is None:
+        for commit in self.decoder.decode_run(docs):
+            if commit.seq != first + len(out):
                 break
             out.append(commit)
         return out
@@ -410,14 +253,7 @@ class MongoLog:
         """
         query = {"_id": {"$gt": log_key(after)}} if after else {}
         docs = await call(lambda: self._log.find(query, batch_size=500).to_list(None))
-        commits = []
-        for doc in docs:
-            try:
-                commits.append(decode_commit(doc))
-            except InvalidAnchorError as exc:
-                log.warning("ignoring a damaged commit: %s", exc)
-        commits.sort(key=lambda c: c.seq)
-        return commits
+        return self.decoder.decode_run(docs)
 
     async def compacted(self) -> int:
         """Commits up to this number may have been deleted by compaction.

@@ -36,6 +36,7 @@ from anchoring.store.driver import call
 from anchoring.store.index import AnchorIndex
 from anchoring.store.journal import JOURNAL, JournalOp, replay
 from anchoring.store.log import Commit, OpKind
+from anchoring.store.log_codec import CommitDecoder
 from anchoring.store.mongo_log import (
     BLOCKS,
     HEADS,
@@ -44,8 +45,6 @@ from anchoring.store.mongo_log import (
     RECENT,
     SLOTS,
     MongoLog,
-    decode_commit,
-    decode_recent,
 )
 from anchoring.store.working_set import WorkingSet
 
@@ -104,8 +103,12 @@ class AnchorStore(WorkingSet):
         self.config = config
         self._client: AsyncMongoClient[dict[str, Any]] | None = None
         self._mongo_log: MongoLog | None = None
+        # Commits are read on top of the working set as it is when they are applied.
+        self._decoder = CommitDecoder(self._current, config.history_limit)
         super().__init__(_ClosedLog(), history_limit=config.history_limit, origin=config.origin)
-        self._latest: dict[str, int] = {}  # symbol (or lease, frame) → its newest commit
+        # symbol (or lease, frame) → the commits its state is read from: its newest keyframe
+        # and the deltas after it (log_codec module docs)
+        self._latest: dict[str, list[int]] = {}
         self._live: dict[int, int] = {}  # commit → how many of its ops are current
         self._keep: set[int] = set()  # commits with deletes: never superseded
         self._garbage: list[tuple[int, float]] = []  # (commit, when it became garbage)
@@ -114,6 +117,9 @@ class AnchorStore(WorkingSet):
         self.following = ""  # "change stream", "polling" or "" (not following)
         self._closing = False
         self.loaded_at: float | None = None
+
+    def _current(self, symbol: str) -> Anchor | None:
+        return self.index.get(symbol)  # self.index is replaced when the space is reloaded
 
     # -- lifecycle -----------------------------------------------------------------------
 
@@ -134,7 +140,7 @@ class AnchorStore(WorkingSet):
             appname="semantic-anchor-server",
         )
         self._mongo_log = MongoLog(
-            self.db, self.origin, write_deadline_s=self.config.write_deadline_s
+            self.db, self.origin, self._decoder, write_deadline_s=self.config.write_deadline_s
         )
         self.log = self._mongo_log
         self.commit_deadline_s = max(30.0, 3 * self.config.write_deadline_s)
@@ -303,12 +309,10 @@ class AnchorStore(WorkingSet):
         async with self._lock:
             while head is None or self.revision < head:
                 seq = self.revision + 1
-                doc = by_seq.get(seq)
-                commit = decode_recent(doc, self.index.get, self.history_limit) if doc else None
-                if commit is None:
-                    commit = await self._mongo_log.read(seq)
-                if commit is None:
+                doc = by_seq.get(seq) or await self._mongo_log.read_doc(seq)
+                if doc is None:
                     return applied
+                commit = self._mongo_log.decoder.decode(doc)
                 if self.receive(commit):
                     applied += 1
             return applied
@@ -328,7 +332,7 @@ class AnchorStore(WorkingSet):
             await self.catch_up()  # what was committed before the stream opened
             async for change in stream:
                 try:
-                    commit = decode_commit(change["fullDocument"])
+                    commit = self._decoder.decode(change["fullDocument"])
                 except (InvalidAnchorError, KeyError) as exc:
                     log.error("cannot read a commit of the change stream: %s", exc)
                     continue
@@ -356,19 +360,24 @@ class AnchorStore(WorkingSet):
         # A commit is garbage once everything it holds was written again later: each
         # anchor it wrote, and the lease and the newest frame stamp of its partition
         # (which the working set rebuilds from the log at start).
-        keys = [op.symbol for op in commit.ops]
+        # A delta needs the commits before it back to its anchor's keyframe.
+        keys = [(op.symbol, op.is_delta) for op in commit.ops]
         if commit.lease is not None:
-            keys.append(f"\x00lease/{commit.lease.partition}")
+            keys.append((f"\x00lease/{commit.lease.partition}", False))
         if commit.partition and commit.frame is not None:
-            keys.append(f"\x00frame/{commit.partition}")
+            keys.append((f"\x00frame/{commit.partition}", False))
         now = time.time()
-        for key in keys:
-            previous = self._latest.get(key)
-            if previous is not None and previous in self._live:
-                self._live[previous] -= 1
-                if self._live[previous] == 0 and previous not in self._keep:
-                    self._garbage.append((previous, now))
-            self._latest[key] = commit.seq
+        for key, delta in keys:
+            chain = self._latest.setdefault(key, [])
+            if delta:
+                chain.append(commit.seq)
+                continue
+            for previous in chain:
+                if previous in self._live:
+                    self._live[previous] -= 1
+                    if self._live[previous] == 0 and previous not in self._keep:
+                        self._garbage.append((previous, now))
+            chain[:] = [commit.seq]
         if any(op.kind is OpKind.DELETE for op in commit.ops):
             self._keep.add(commit.seq)  # a deletion is never written again
         self._live[commit.seq] = len(keys)
@@ -428,8 +437,12 @@ class AnchorStore(WorkingSet):
         """
         docs = await call(lambda: self.db[LOG].find({"symbols": symbol}).to_list(None))
         if docs:
-            commit = decode_commit(max(docs, key=lambda d: int(d["seq"])))
-            op = next(o for o in reversed(commit.ops) if o.symbol == symbol)
+            # Its newest keyframe and the deltas after it, replayed on nothing.
+            commits = CommitDecoder(lambda _: None, self.history_limit).decode_run(docs)
+            ops = [o for c in commits for o in c.ops if o.symbol == symbol]
+            if not ops:
+                raise AnchorNotFoundError(symbol)
+            op = ops[-1]
             if op.kind is OpKind.DELETE:
                 if op.merged_into:
                     return await self.fetch(op.merged_into)

@@ -160,19 +160,21 @@ async def test_every_change_is_one_commit_and_compaction_keeps_the_state(
     async with AnchorStore(config) as st:
         await st.create(make_anchor("cup-1", t=1.0))
         await st.create(make_anchor("cup-2", t=1.0))
-        for step in range(2, 7):
+        for step in range(2, 21):  # revisions 2-20 of cup-1: a keyframe at 16 (log_codec)
             await st.update(st.index.get("cup-1").replace(last_seen=float(step)))  # type: ignore[union-attr]
         await st.delete("cup-2")
-        assert await st.db[LOG].count_documents({}) == 8
-        assert st.revision == 8
+        assert await st.db[LOG].count_documents({}) == 22
+        assert st.revision == 22
         deleted = await st.compact(retention_s=0.0)
-        # cup-1's create and 4 superseded puts, and cup-2's create (its delete is kept).
-        assert deleted == 6
-        assert await st.db[LOG].count_documents({}) == 2
+        # cup-1's create and its deltas before the keyframe (revisions 2-15), and cup-2's
+        # create (its delete is kept); the keyframe and the deltas after it stay.
+        assert deleted == 16
+        assert await st.db[LOG].count_documents({}) == 6
     async with AnchorStore(config) as again:
         assert [a.symbol for a in again.index] == ["cup-1"]
-        assert again.index.get("cup-1").last_seen == 6.0  # type: ignore[union-attr]
-        assert again.revision == 8
+        assert again.index.get("cup-1").last_seen == 20.0  # type: ignore[union-attr]
+        assert again.index.get("cup-1").rev == 20  # type: ignore[union-attr]
+        assert again.revision == 22
         assert await again.allocate_symbol("cup") == "cup-3"
         assert await again.compact(retention_s=0.0) == 0
 
@@ -183,13 +185,14 @@ async def test_compaction_runs_by_itself(
     config = StoreConfig(mongo_uri, database=database_name, compact_after=5, retention_s=0.0)
     async with AnchorStore(config) as st:
         anchor = await st.create(make_anchor("ball-1", t=0.0))
-        for step in range(1, 8):
+        for step in range(1, 20):
             anchor = await st.update(anchor.replace(last_seen=float(step)))
-    # close() waited for the compaction that the fifth superseded commit started.
+    # close() waited for the compaction that the keyframe at revision 16 started (it
+    # superseded the 15 commits before it).
     async with AnchorStore(config) as again:
         remaining = await again.db[LOG].count_documents({"symbols": "ball-1"})
-        assert remaining < 8
-        assert again.index.get("ball-1").last_seen == 7.0  # type: ignore[union-attr]
+        assert remaining < 20
+        assert again.index.get("ball-1").last_seen == 19.0  # type: ignore[union-attr]
 
 
 async def test_import_many(store: AnchorStore, make_anchor: Callable[..., Anchor]) -> None:
@@ -213,8 +216,9 @@ async def test_compaction_keeps_the_newest_lease_and_frame_of_a_partition(
         for stamp, color in ((1.0, "blue"), (2.0, "green")):
             batch = WriteBatch(partition="kitchen", frame=stamp)
             cup = (await st.apply(batch.update(cup.replace(color=color))))[0].anchor  # type: ignore[assignment]
-        # 4 superseded renewals, cup-1's create and the first frame's commit.
-        assert await st.compact(retention_s=0.0) == 6
+        # 4 superseded renewals; cup-1's create and the first frame's commit stay, as the
+        # second frame's put is a delta on them (log_codec module docs).
+        assert await st.compact(retention_s=0.0) == 4
     async with AnchorStore(config) as again:
         lease = again.lease("kitchen")
         assert lease is not None
