@@ -46,6 +46,7 @@ from anchoring.store.log_codec import CommitDecoder, encode_commit, log_key
 
 with warnings.catch_warnings():
     warnings.simplefilter("ignore")
+    import pymongo
     from pymongo import errors as mongo_errors
     from pymongo.asynchronous.database import AsyncDatabase
 
@@ -58,6 +59,7 @@ SLOTS: Final = "anchor_log_slots"
 HEADS: Final = "anchor_log_heads"
 RECENT: Final = "anchor_log_recent"  # the followers' copies before slots (dropped with a space)
 SLOT_COUNT: Final = 8  # commits kept in SLOTS, one document each
+COMPACTION_TIMEOUT_S: Final = 60.0
 
 
 def slot_key(seq: int) -> str:
@@ -273,7 +275,11 @@ class MongoLog:
         deleted = 0
         for start in range(0, len(seqs), 1000):
             keys = [log_key(s) for s in seqs[start : start + 1000]]
-            result = await call(lambda keys=keys: self._log.delete_many({"_id": {"$in": keys}}))  # type: ignore[misc]
+            # In the background, and FerretDB scans the whole log for it: more time.
+            with pymongo.timeout(COMPACTION_TIMEOUT_S):
+                result = await call(
+                    lambda keys=keys: self._log.delete_many({"_id": {"$in": keys}})  # type: ignore[misc]
+                )
             deleted += int(result.deleted_count)
         if seqs:
             mark = {"_id": "compacted", "seq": below}

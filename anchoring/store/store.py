@@ -367,6 +367,9 @@ class AnchorStore(WorkingSet):
         if commit.partition and commit.frame is not None:
             keys.append((f"\x00frame/{commit.partition}", False))
         now = time.time()
+        # What a commit supersedes is its writer's to delete: one process compacts each
+        # commit (a compaction costs FerretDB a scan of the log).
+        ours = commit.origin == self.origin
         for key, delta in keys:
             chain = self._latest.setdefault(key, [])
             if delta:
@@ -375,13 +378,13 @@ class AnchorStore(WorkingSet):
             for previous in chain:
                 if previous in self._live:
                     self._live[previous] -= 1
-                    if self._live[previous] == 0 and previous not in self._keep:
+                    if self._live[previous] == 0 and previous not in self._keep and ours:
                         self._garbage.append((previous, now))
             chain[:] = [commit.seq]
         if any(op.kind is OpKind.DELETE for op in commit.ops):
             self._keep.add(commit.seq)  # a deletion is never written again
         self._live[commit.seq] = len(keys)
-        if not keys and commit.seq not in self._keep:
+        if not keys and commit.seq not in self._keep and ours:
             self._garbage.append((commit.seq, now))
         if self._mongo_log is not None:
             self._maybe_compact()
@@ -399,7 +402,9 @@ class AnchorStore(WorkingSet):
             <= (time.time() - self.config.retention_s)
         ):
             with contextlib.suppress(RuntimeError):  # no running loop (closing)
-                self._compaction = asyncio.get_running_loop().create_task(self.compact())
+                task = asyncio.get_running_loop().create_task(self.compact())
+                task.add_done_callback(_report_compaction)
+                self._compaction = task
 
     async def compact(self, *, retention_s: float | None = None) -> int:
         """Delete superseded commits older than the retention; return how many.
@@ -461,6 +466,12 @@ class AnchorStore(WorkingSet):
         if doc is None:
             raise AnchorNotFoundError(symbol)
         return decode_anchor(doc)
+
+
+def _report_compaction(task: asyncio.Task[int]) -> None:
+    if not task.cancelled() and (exc := task.exception()) is not None:
+        # Nothing is lost: what was not deleted waits for the next compaction.
+        log.warning("anchor log compaction failed, retried later: %s", exc)
 
 
 class _ClosedLog:
