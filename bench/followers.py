@@ -139,13 +139,15 @@ async def writer(uri: str, database: str, frames: int) -> None:
         print(json.dumps({"ready": store.revision}), flush=True)
         sys.stdin.readline()
         late = 0
+        began = time.monotonic()
         for _ in range(frames):
             start = time.monotonic()
             await manager.process([percept(i, rng) for i in range(10)], time.time())
             spare = 1 / 30 - (time.monotonic() - start)
             late += spare < 0
             await asyncio.sleep(max(0.0, spare))
-        done = {"done": store.revision, "committed": committed, "late": late}
+        rate = frames / (time.monotonic() - began)
+        done = {"done": store.revision, "committed": committed, "late": late, "rate": rate}
         print(json.dumps(done), flush=True)
 
 
@@ -210,6 +212,7 @@ def visibility(uri: str, frames: int, poll_s: float) -> list[dict[str, float]]:
         rows.append(
             {
                 "late": done["late"],
+                "rate": done["rate"],
                 "commits": len(delays),
                 "p50": float(np.percentile(delays, 50)),
                 "p99": float(np.percentile(delays, 99)),
@@ -310,8 +313,8 @@ def main(argv: list[str] | None = None) -> int:
             ],
         )
         section += (
-            f"\n\nThe writer missed the 33 ms frame budget in {rows[0]['late']} of "
-            f"{args.frames} frames."
+            f"\n\nThe writer committed {rows[0]['rate']:.1f} frames a second (it missed the "
+            f"33 ms budget of 30 frames a second in {rows[0]['late']} of {args.frames})."
         )
         sections.append(section)
     body = (
