@@ -6,7 +6,6 @@ WebSocket and httpx over REST, as users would connect through a load balancer.
 
 from __future__ import annotations
 
-import threading
 import uuid
 from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
@@ -17,35 +16,21 @@ import pytest
 import roslibpy
 
 from tests.conftest import RunningServer
+from tests.server.feed import Feed
 
 WAIT_S = 15.0
 
 
-class Feed:
-    """The ``/anchoring/anchors`` messages one server published, with a way to wait for one."""
+def heard(feed: Feed, kind: str, symbol: str) -> dict[str, Any]:
+    """Wait until ``feed`` carried a ``kind`` change of ``symbol``; return it."""
 
-    def __init__(self, client: roslibpy.Ros) -> None:
-        self.messages: list[dict[str, Any]] = []
-        self._changed = threading.Condition()
-        self._topic = roslibpy.Topic(client, "/anchoring/anchors", "anchoring_msgs/AnchorChange")
-        self._topic.subscribe(self._heard)
+    def find(messages: list[dict[str, Any]]) -> dict[str, Any] | None:
+        return next((m for m in messages if m["kind"] == kind and m["symbol"] == symbol), None)
 
-    def _heard(self, message: dict[str, Any]) -> None:
-        with self._changed:
-            self.messages.append(message)
-            self._changed.notify_all()
-
-    def wait_for(self, kind: str, symbol: str) -> dict[str, Any]:
-        def found() -> dict[str, Any] | None:
-            return next(
-                (m for m in self.messages if m["kind"] == kind and m["symbol"] == symbol), None
-            )
-
-        with self._changed:
-            assert self._changed.wait_for(lambda: found() is not None, WAIT_S), (kind, symbol)
-        message = found()
-        assert message is not None
-        return message
+    feed.wait_for(lambda messages: find(messages) is not None, WAIT_S)
+    message = find(feed.messages)
+    assert message is not None
+    return message
 
 
 def call(client: roslibpy.Ros, service: str, args: dict[str, Any]) -> dict[str, Any]:
@@ -77,8 +62,8 @@ def test_a_change_made_through_one_server_reaches_the_clients_of_the_other(
     assert created.status_code == 201, created.text
     mug = created.json()["symbol"]
 
-    heard = feed_b.wait_for("created", mug)
-    assert heard["anchor"]["location"] == "shelf"
+    change = heard(feed_b, "created", mug)
+    assert change["anchor"]["location"] == "shelf"
     found = call(on_b, "/anchoring/find", {"class": "mug"})
     assert [x["symbol"] for x in found["anchors"]] == [mug]
 
@@ -86,15 +71,15 @@ def test_a_change_made_through_one_server_reaches_the_clients_of_the_other(
     other = httpx.post(
         f"{b.http}/anchors", json={"class": "mug", "size": "small", "color": "red"}
     ).json()["symbol"]
-    feed_a.wait_for("created", other)
+    heard(feed_a, "created", other)
     merged = call(on_b, "/anchoring/merge", {"keep": mug, "absorbed": [other]})
     assert merged["anchor"]["merged"] == [other]
-    feed_a.wait_for("merged", other)
+    heard(feed_a, "merged", other)
     assert httpx.get(f"{a.http}/anchors/{other}").json()["symbol"] == mug
 
     # A delete through A is seen through B.
     assert httpx.delete(f"{a.http}/anchors/{mug}").status_code == 200
-    feed_b.wait_for("deleted", mug)
+    heard(feed_b, "deleted", mug)
     assert httpx.get(f"{b.http}/anchors/{mug}").status_code == 404
 
 
@@ -118,6 +103,74 @@ def test_the_two_servers_hand_out_distinct_symbols(
     assert len(set(symbols)) == 40
     for server, feed in zip(pair, feeds, strict=True):
         for symbol in symbols:
-            feed.wait_for("created", symbol)
+            heard(feed, "created", symbol)
         listed = httpx.get(f"{server.http}/anchors", params={"class": "cup", "limit": 100})
         assert sorted(a["symbol"] for a in listed.json()["anchors"]) == sorted(symbols)
+
+
+def _frame(k: int, partition: str) -> dict[str, Any]:
+    """Frame ``k``: one object of its own class, a metre from the others'."""
+    histogram = [0.0] * 256
+    histogram[(5 * k) % 256] = 1.0
+    return {
+        "header": {"stamp": {"sec": 1_700_000_000 + k, "nanosec": 0}, "frame_id": "map"},
+        "partition": partition,
+        "percepts": [
+            {
+                "class": f"item{k}",
+                "position": {"x": float(k), "y": 0.0, "z": 0.8},
+                "extent": {"x": 0.08, "y": 0.08, "z": 0.1},
+                "color_histogram": histogram,
+                "fsum": [0.5] * 256,
+            }
+        ],
+    }
+
+
+def _publisher(client: roslibpy.Ros) -> roslibpy.Topic:
+    topic = roslibpy.Topic(client, "/anchoring/percepts", "anchoring_msgs/PerceptArray")
+    topic.advertise()
+    return topic
+
+
+def test_a_partition_moves_to_the_other_server_when_its_holder_dies(
+    pair: tuple[RunningServer, RunningServer], ros: Callable[[RunningServer], roslibpy.Ros]
+) -> None:
+    a, b = pair
+    on_b = ros(b)
+    feed_b = Feed(on_b)
+    to_a, to_b = _publisher(ros(a)), _publisher(on_b)
+    for k in range(1, 6):
+        to_a.publish(roslibpy.Message(_frame(k, "kitchen")))
+    for k in range(1, 6):
+        heard(feed_b, "created", f"item{k}-1")  # A anchored them; B follows A
+
+    # While A holds the kitchen, B keeps the kitchen's frames it receives waiting.
+    for k in range(6, 9):
+        to_b.publish(roslibpy.Message(_frame(k, "kitchen")))
+    status: dict[str, Any] = {}
+    for _ in range(100):  # each call is a round trip to B; no sleep
+        status = call(on_b, "/anchoring/perception/status", {})
+        if status["held"]:
+            break
+    assert status["held"] >= 1
+    assert not any(m["symbol"] == "item6-1" for m in feed_b.messages)
+
+    a.process.kill()  # no goodbye: the lease runs out (5 s), then B takes the kitchen over
+    for k in range(6, 9):
+        heard(feed_b, "created", f"item{k}-1")
+    to_b.publish(roslibpy.Message(_frame(5, "kitchen")))  # a re-sent frame: not anchored again
+    for _ in range(100):
+        status = call(on_b, "/anchoring/perception/status", {})
+        if status["duplicates"]:
+            break
+    assert status["duplicates"] == 1
+
+    # Every frame was anchored exactly once: one anchor per class, observed once (the
+    # tracker adds "tracked" entries while the object is out of sight).
+    for k in range(1, 9):
+        anchor = httpx.get(f"{b.http}/anchors/item{k}-1", params={"history_limit": 20}).json()
+        observed = [h["t"] for h in anchor["history"] if h["state"] == "observed"]
+        assert observed == [1_700_000_000.0 + k], (k, anchor["history"])
+        listed = httpx.get(f"{b.http}/anchors", params={"class": f"item{k}"}).json()
+        assert listed["total"] == 1, k
