@@ -55,6 +55,30 @@ class _Collector(Collector):
             ("rosbridge_published", "Messages published on topics", stats.published),
         ):
             yield CounterMetricFamily(name, doc, value=value)
+        yield GaugeMetricFamily(
+            "anchor_log_revision",
+            "Sequence number of the last commit applied to the working set",
+            value=self.store.revision,
+        )
+        commits = self.store.stats
+        for name, doc, value in (
+            ("anchor_log_commits", "Commits this process appended", commits.commits),
+            ("anchor_log_followed", "Commits of other processes applied", commits.followed),
+            ("anchor_log_anchor_writes", "Anchor writes in this process's commits", commits.writes),
+            (
+                "anchor_log_retries",
+                "Appends that lost the race for a sequence number",
+                commits.retries,
+            ),
+            ("anchor_log_rebased", "Updates re-applied on a newer revision", commits.rebased),
+            ("anchor_log_refused", "Commits refused for a stale revision (409)", commits.refused),
+            (
+                "anchor_log_vanished",
+                "Rebasable updates dropped: their anchor was deleted meanwhile",
+                commits.vanished,
+            ),
+        ):
+            yield CounterMetricFamily(name, doc, value=value)
 
 
 class Metrics:

@@ -70,7 +70,7 @@ def process_id() -> str:
 
 @dataclass(slots=True)
 class CommitStats:
-    """Counters of the working set (read by tests and benchmarks; not yet in ``/metrics``)."""
+    """Counters of the working set (``anchor_log_*`` in the server's ``/metrics``)."""
 
     commits: int = 0  # commits this process appended
     followed: int = 0  # commits of other processes applied

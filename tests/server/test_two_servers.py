@@ -82,6 +82,19 @@ def test_a_change_made_through_one_server_reaches_the_clients_of_the_other(
     heard(feed_b, "deleted", mug)
     assert httpx.get(f"{b.http}/anchors/{mug}").status_code == 404
 
+    # Each process counts what it committed and what it followed (A: create and delete).
+    counts = {
+        server.port: {
+            line.split()[0]: float(line.split()[1])
+            for line in httpx.get(f"{server.http}/metrics").text.splitlines()
+            if line.startswith("anchor_log_")
+        }
+        for server in (a, b)
+    }
+    assert counts[a.port]["anchor_log_commits_total"] >= 2
+    assert counts[b.port]["anchor_log_followed_total"] >= 2
+    assert counts[b.port]["anchor_log_revision"] >= counts[b.port]["anchor_log_followed_total"]
+
 
 def test_the_two_servers_hand_out_distinct_symbols(
     pair: tuple[RunningServer, RunningServer], ros: Callable[[RunningServer], roslibpy.Ros]
