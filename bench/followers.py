@@ -1,7 +1,7 @@
 """Several processes on one database: database writes per frame, and how soon a commit is
 seen by the other processes (issue 10).
 
-``python -m bench.followers [--frames 300] [--before REV]``
+``python -m bench.followers [--frames 300] [--before REV] [--repeat 3] [--backend both]``
 
 1. **Writes per frame.** A stream of frames (10 objects re-perceived with noise; every 10th
    frame one new object) is anchored by an :class:`AnchorManager` on an
@@ -194,8 +194,9 @@ def send(process: subprocess.Popen[str], text: str) -> None:
     process.stdin.flush()
 
 
-def visibility(uri: str, frames: int, poll_s: float) -> list[dict[str, float]]:
-    database = f"followers_{os.getpid()}"
+def visibility(uri: str, frames: int, poll_s: float, run: int) -> list[dict[str, float]]:
+    """One writer, two followers, on a fresh database; one row per follower."""
+    database = f"followers_{os.getpid()}_{run}"
     w = spawn("writer", uri, database, str(frames))
     read(w)
     followers = [spawn("follower", uri, database, str(poll_s)) for _ in range(2)]
@@ -242,9 +243,11 @@ def writes_before(rev: str, uri: str, frames: int) -> dict[str, float]:
         env=env,
         capture_output=True,
         text=True,
-        check=True,
+        check=False,
         cwd=tree,
     )
+    if out.returncode != 0:
+        raise SystemExit(f"the run on {rev} failed:\n{out.stderr[-3000:]}")
     result: dict[str, float] = json.loads(out.stdout.strip().splitlines()[-1])
     return result
 
@@ -257,6 +260,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--before", help="also measure the writes per frame of this revision")
     parser.add_argument("--poll-ms", type=float, default=20.0)
     parser.add_argument("--no-writes", action="store_true", help="measure the delays only")
+    parser.add_argument("--repeat", type=int, default=3, help="runs of the delay measurement")
     parser.add_argument(
         "--backend",
         choices=["sqlite", "postgresql", "both"],
@@ -285,7 +289,11 @@ def main(argv: list[str] | None = None) -> int:
                 after = asyncio.run(count_writes(uri, f"after_{os.getpid()}", args.frames))
                 before = writes_before(args.before, uri, args.frames) if args.before else None
             print(f"[{backend}] measuring visibility delays ...", file=sys.stderr)
-            rows = visibility(uri, args.frames, args.poll_ms / 1000)
+            rows = [
+                {"run": run + 1, "follower": i + 1, **row}
+                for run in range(args.repeat)
+                for i, row in enumerate(visibility(uri, args.frames, args.poll_ms / 1000, run))
+            ]
         writes: list[list[object]] = []
         if after is not None:
             row = ["this revision", f"{after['commands']:.2f}", f"{after['documents']:.2f}"]
@@ -306,28 +314,42 @@ def main(argv: list[str] | None = None) -> int:
                 + "\n\n"
             )
         section += table(
-            ["follower", "commits heard", "p50 ms", "p99 ms", "max ms"],
+            ["run", "writer frames/s", "follower", "commits heard", "p50 ms", "p99 ms", "max ms"],
             [
-                [i + 1, r["commits"], f"{r['p50']:.1f}", f"{r['p99']:.1f}", f"{r['max']:.1f}"]
-                for i, r in enumerate(rows)
+                [
+                    r["run"],
+                    f"{r['rate']:.1f}",
+                    r["follower"],
+                    r["commits"],
+                    f"{r['p50']:.1f}",
+                    f"{r['p99']:.1f}",
+                    f"{r['max']:.1f}",
+                ]
+                for r in rows
             ],
         )
+        p99s = [r["p99"] for r in rows]
         section += (
-            f"\n\nThe writer committed {rows[0]['rate']:.1f} frames a second (it missed the "
-            f"33 ms budget of 30 frames a second in {rows[0]['late']} of {args.frames})."
+            f"\n\nMedian over runs and followers: p50 "
+            f"{np.median([r['p50'] for r in rows]):.1f} ms, p99 {np.median(p99s):.1f} ms "
+            f"(p99 from {min(p99s):.1f} to {max(p99s):.1f} ms). The writer aims at 30 frames/s "
+            "and gets what the database allows."
         )
         sections.append(section)
     body = (
         "Writes: frames of 10 re-perceived objects, one new object every 10th frame, "
         "anchored by `AnchorManager` with the semantic layer attached (as in the server); "
-        "every insert / update / delete / findAndModify command counted. Delays: from a "
-        "commit in one process to the listeners of another process hearing it (a writer "
-        f"process at 30 frames/s of 10 anchors, {args.frames} frames; 2 follower processes "
-        f"polling every {args.poll_ms:.0f} ms: FerretDB has no change streams).\n\n"
+        "every insert / update / delete / findAndModify command counted (warm: after one "
+        "frame). Delays: from the writer's acknowledged commit (its own listener) to the "
+        "listener of another process hearing it, for every commit, same clock (a writer "
+        f"process anchoring frames of 10 objects, at most 30 a second, {args.frames} frames; "
+        f"2 follower processes polling every {args.poll_ms:.0f} ms: FerretDB has no change "
+        f"streams; {args.repeat} runs, each on a fresh database; followers open and loaded "
+        "before the first commit, so a follower's cold start is not in it).\n\n"
         + "\n\n".join(sections)
     )
     command = "python -m bench.followers" + (f" --before {args.before}" if args.before else "")
-    command += f" --frames {args.frames} --backend {args.backend}"
+    command += f" --frames {args.frames} --backend {args.backend} --repeat {args.repeat}"
     from bench.report import write_section
 
     write_section("followers", "Several processes on one database (issue 10)", command, body)

@@ -20,18 +20,18 @@ class _Collector(Collector):
         self.store = store
 
     def collect(self) -> Iterator[Metric]:
-        stats = self.hub.stats
-        yield GaugeMetricFamily(
-            "anchor_server_anchors", "Anchors in the working set", value=len(self.store.index)
-        )
-        yield GaugeMetricFamily(
-            "anchor_server_categories",
-            "Categories in the anchor space",
-            value=len(self.store.index.categories()),
-        )
-        yield GaugeMetricFamily(
-            "rosbridge_connections", "Open rosbridge connections", value=self.hub.connections
-        )
+        stats, commits, store = self.hub.stats, self.store.stats, self.store
+        for name, doc, value in (
+            ("anchor_server_anchors", "Anchors in the working set", len(store.index)),
+            (
+                "anchor_server_categories",
+                "Categories in the anchor space",
+                len(store.index.categories()),
+            ),
+            ("rosbridge_connections", "Open rosbridge connections", self.hub.connections),
+            ("anchor_log_revision", "Sequence number of the last commit applied", store.revision),
+        ):
+            yield GaugeMetricFamily(name, doc, value=value)
         for name, doc, value in (
             ("rosbridge_connections", "rosbridge connections accepted", stats.connections_total),
             ("rosbridge_messages_in", "Messages received", stats.messages_in),
@@ -53,15 +53,6 @@ class _Collector(Collector):
                 stats.internal_errors,
             ),
             ("rosbridge_published", "Messages published on topics", stats.published),
-        ):
-            yield CounterMetricFamily(name, doc, value=value)
-        yield GaugeMetricFamily(
-            "anchor_log_revision",
-            "Sequence number of the last commit applied to the working set",
-            value=self.store.revision,
-        )
-        commits = self.store.stats
-        for name, doc, value in (
             ("anchor_log_commits", "Commits this process appended", commits.commits),
             ("anchor_log_followed", "Commits of other processes applied", commits.followed),
             ("anchor_log_anchor_writes", "Anchor writes in this process's commits", commits.writes),
@@ -74,7 +65,7 @@ class _Collector(Collector):
             ("anchor_log_refused", "Commits refused for a stale revision (409)", commits.refused),
             (
                 "anchor_log_vanished",
-                "Rebasable updates dropped: their anchor was deleted meanwhile",
+                "Rebasable updates dropped: their anchor was deleted",
                 commits.vanished,
             ),
         ):
