@@ -296,7 +296,11 @@ def main(argv: list[str] | None = None) -> int:
             ]
         writes: list[list[object]] = []
         if after is not None:
-            row = ["this revision", f"{after['commands']:.2f}", f"{after['documents']:.2f}"]
+            row: list[object] = [
+                "this revision",
+                f"{after['commands']:.2f}",
+                f"{after['documents']:.2f}",
+            ]
             writes.append(row)
         if before is not None:
             writes.insert(
