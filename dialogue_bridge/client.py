@@ -77,6 +77,7 @@ class RosbridgeClient:
         self._pending: dict[str, tuple[str, asyncio.Future[Mapping[str, Any]]]] = {}
         self._fragments: dict[str, _Fragments] = {}
         self._subscriptions: dict[str, _Subscription] = {}
+        self._advertised: dict[str, str] = {}  # topic → message type
         self._ids = itertools.count(1)
         self._connect_lock = asyncio.Lock()
         self._closed = False
@@ -204,6 +205,28 @@ class RosbridgeClient:
             await self._send(self._subscribe_message(sub))
         sub.callbacks.append(callback)
 
+    async def advertise(self, topic: str, msg_type: str) -> None:
+        """Announce that this client publishes ``topic`` (kept across reconnects).
+
+        Raises:
+            BridgeConnectionError: the connection could not be opened.
+        """
+        if self._advertised.get(topic) != msg_type:
+            self._advertised[topic] = msg_type
+            await self._send(self._advertise_message(topic, msg_type))
+
+    async def publish(self, topic: str, msg: Mapping[str, Any], *, msg_id: str = "") -> None:
+        """Publish ``msg`` on an advertised ``topic``; a refusal arrives as a ``status``
+        message, which is logged (rosbridge v2 has no reply to a publish).
+
+        Raises:
+            BridgeConnectionError: the connection could not be opened or was lost.
+        """
+        message: dict[str, Any] = {"op": "publish", "topic": topic, "msg": dict(msg)}
+        if msg_id:
+            message["id"] = msg_id
+        await self._send(message)
+
     async def unsubscribe(self, topic: str) -> None:
         sub = self._subscriptions.pop(topic, None)
         if sub is not None and self.connected:
@@ -213,6 +236,14 @@ class RosbridgeClient:
 
     def _sub_id(self, topic: str) -> str:
         return f"{self.id_prefix}:subscribe:{topic}"
+
+    def _advertise_message(self, topic: str, msg_type: str) -> dict[str, Any]:
+        return {
+            "op": "advertise",
+            "topic": topic,
+            "type": msg_type,
+            "id": f"{self.id_prefix}:advertise:{topic}",
+        }
 
     def _subscribe_message(self, sub: _Subscription) -> dict[str, Any]:
         message: dict[str, Any] = {
@@ -230,6 +261,8 @@ class RosbridgeClient:
             return
         for sub in self._subscriptions.values():
             await ws.send(orjson.dumps(self._subscribe_message(sub)).decode())
+        for topic, msg_type in self._advertised.items():
+            await ws.send(orjson.dumps(self._advertise_message(topic, msg_type)).decode())
 
     async def _send(self, message: Mapping[str, Any]) -> None:
         if not self.connected:

@@ -6,6 +6,7 @@ error (a typo such as ``colour`` would otherwise silently match everything).
 
 from __future__ import annotations
 
+import math
 from collections.abc import Iterable, Mapping
 from typing import Any
 
@@ -71,6 +72,22 @@ def opt_int(
     if not low <= value <= high:
         raise InvalidArguments(f"{name!r} must be between {low} and {high}, got {value}")
     return value
+
+
+def opt_float(args: Mapping[str, Any], name: str, *, default: float) -> float:
+    """An optional finite number.
+
+    Raises:
+        InvalidArguments: not a number, or not finite.
+    """
+    value = args.get(name)
+    if value is None:
+        return default
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise InvalidArguments(f"{name!r} must be a number, got {type(value).__name__}")
+    if not math.isfinite(value):
+        raise InvalidArguments(f"{name!r} must be finite, got {value}")
+    return float(value)
 
 
 def opt_bool(args: Mapping[str, Any], name: str, *, default: bool = False) -> bool:

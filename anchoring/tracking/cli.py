@@ -4,6 +4,7 @@
 
     anchor-scenario NAME --runs N --seed S [--json] [--no-tracker | --compare] [--swaps K]
                     [--jobs J] [--cache DIR | --no-cache] [--plot FILE] [--out FILE] [--view]
+                    [--record FILE]
 
 ``NAME`` is a tracking scenario (``apple_hand``, ``shell_game``, ``leave_view``,
 ``taken_away``) or a matching one (``twins``, ``leave_return``, ``moved_unseen``,
@@ -14,7 +15,8 @@
 the same frames (``--compare``); ``--view`` tells the tracker the camera's frustum each
 frame (a robot knows its camera pose) instead of estimating it. The summary counts identity
 switches in every scenario and the scenario's own checks (:mod:`anchoring.tracking.evaluate`);
-``--json`` prints every number, per run too.
+``--json`` prints every number, per run too. ``--record FILE`` writes the runs' perceived
+frames, with the ground truth, as a recording for ``anchor-replay`` instead.
 """
 
 from __future__ import annotations
@@ -131,6 +133,51 @@ def run_scenarios(
     return results
 
 
+RUN_GAP_S = 60.0  # between the recorded runs
+
+
+def record_scenarios(
+    name: str,
+    path: Path,
+    *,
+    runs: int,
+    seed: int,
+    swaps: int | None = None,
+    cache: Path | None = None,
+    progress: bool = True,
+) -> int:
+    """Write ``runs`` seeded runs of scenario ``name`` as one recording (one ``run`` per seed,
+    ``family`` = the scenario, each run's stamps after the previous run's); return the
+    number of frames.
+
+    Raises:
+        KeyError, ValueError: as :func:`make_scenario`.
+        OSError: the file cannot be written.
+    """
+    from anchoring.replay.recording import frame_line, write_recording
+
+    make_scenario(name, seed, swaps)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    count, offset = 0, 0.0
+    with path.open("w", encoding="utf-8") as out, _bar(runs, name, progress) as bar:
+        for i in range(runs):
+            frames = _frames((name, seed + i, swaps, str(cache) if cache else None))
+            if not frames:
+                continue
+            shift = offset - frames[0].t if i else 0.0
+            count += write_recording(
+                (
+                    frame_line(f.percepts, f.labels, stamp=f.t + shift, family=name,
+                               run=str(seed + i))
+                    for f in frames
+                ),
+                out,
+            )  # fmt: skip
+            offset = frames[-1].t + shift + RUN_GAP_S
+            bar.update(1)
+    return count
+
+
 _LABELS = {
     "id_switches": "identity switches",
     "false_acquisitions": "false acquisitions",
@@ -193,6 +240,11 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--out", type=Path, help="also write the JSON here")
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
     parser.add_argument(
+        "--record",
+        type=Path,
+        help="write the runs' perceived frames as a recording (anchor-replay) instead of scoring",
+    )
+    parser.add_argument(
         "--view", action="store_true", help="tell the tracker the camera frustum every frame"
     )
     args = parser.parse_args(argv)
@@ -211,6 +263,17 @@ def main(argv: list[str] | None = None) -> int:
         from anchoring.matching.experiment import default_cache_dir
 
         cache = args.cache or default_cache_dir()
+    if args.record is not None:
+        try:
+            count = record_scenarios(
+                args.name, args.record, runs=args.runs, seed=args.seed, swaps=args.swaps,
+                cache=cache, progress=not args.quiet,
+            )  # fmt: skip
+        except (KeyError, ValueError) as exc:
+            print(f"anchor-scenario: {exc.args[0] if exc.args else exc}", file=sys.stderr)
+            return 2
+        print(f"{args.record}: {count} frames of {args.runs} runs of {args.name}")
+        return 0
     try:
         results = run_scenarios(
             args.name,

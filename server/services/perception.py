@@ -38,6 +38,7 @@ from anchoring.management import AnchorManager, FrameReport, ManagerConfig, Trac
 from anchoring.matching.model import MatchModel
 from anchoring.perception.messages import MESSAGE_TYPE, TOPIC, PerceptMessage, decode_message
 from anchoring.store import AnchorStore
+from server.args import check_keys, opt_float, opt_int, opt_str
 from server.rosbridge.hub import Hub
 from server.runtime import Runtime
 
@@ -45,6 +46,9 @@ log = logging.getLogger(__name__)
 
 STATUS_SERVICE: Final = "/anchoring/perception/status"
 STATUS_TYPE: Final = "anchoring_msgs/PerceptionStatus"
+FRAMES_SERVICE: Final = "/anchoring/perception/frames"
+FRAMES_TYPE: Final = "anchoring_msgs/PerceptionFrames"
+FRAMES_KEPT: Final = 1024  # anchored frames whose outcomes /anchoring/perception/frames serves
 MessageCallback = Callable[[Mapping[str, Any]], None]
 
 
@@ -99,6 +103,9 @@ class PerceptionService:
         self._idle = asyncio.Event()
         self._idle.set()
         self._task: asyncio.Task[None] | None = None
+        # What became of each percept of the recent frames, for clients that score or
+        # debug a stream (a publish has no reply in rosbridge v2).
+        self.frames: deque[tuple[str, FrameReport]] = deque(maxlen=FRAMES_KEPT)
 
     # -- the topic callback ------------------------------------------------------------------
 
@@ -152,6 +159,7 @@ class PerceptionService:
         s.match_ms_total += report.match_s * 1000
         s.write_ms_total += report.write_s * 1000
         s.last_frame_stamp = t
+        self.frames.append((message.partition, report))
         return report
 
     async def _hold_lease(self, partition: str) -> None:
@@ -227,11 +235,45 @@ class PerceptionService:
             "model": self.manager.model.name,
         }
 
+    async def recent_frames(self, args: Mapping[str, Any]) -> dict[str, Any]:
+        """``{after?, partition?, limit?}`` → ``{frames: [{stamp, partition, outcomes:
+        [{percept, symbol, action}], tracked, lost}], kept}``: the outcome of each percept
+        of the frames this process anchored, oldest first, after the stamp ``after``
+        (seconds), of the last :data:`FRAMES_KEPT`.
+
+        Raises:
+            InvalidArguments: unknown or mistyped arguments.
+        """
+        check_keys(args, ("after", "partition", "limit"))
+        after = opt_float(args, "after", default=0.0)
+        partition = opt_str(args, "partition")
+        limit = opt_int(args, "limit", default=100, low=1, high=FRAMES_KEPT)
+        frames = []
+        for frame_partition, report in self.frames:
+            if report.t <= after or (partition is not None and frame_partition != partition):
+                continue
+            frames.append(
+                {
+                    "stamp": report.t,
+                    "partition": frame_partition,
+                    "outcomes": [
+                        {"percept": o.percept, "symbol": o.symbol, "action": o.action.value}
+                        for o in report.outcomes
+                    ],
+                    "tracked": list(report.tracked),
+                    "lost": list(report.lost),
+                }
+            )
+            if len(frames) == limit:
+                break
+        return {"frames": frames, "kept": len(self.frames)}
+
     def attach(self, hub: Hub) -> None:
-        """Subscribe to :data:`TOPIC` on ``hub`` and register the status service."""
+        """Subscribe to :data:`TOPIC` on ``hub`` and register the services."""
         hub.advertise_topic(TOPIC, MESSAGE_TYPE, clients_may_publish=True)
         hub.add_topic_listener(TOPIC, self.on_message)
         hub.register_service(STATUS_SERVICE, STATUS_TYPE, self.status)
+        hub.register_service(FRAMES_SERVICE, FRAMES_TYPE, self.recent_frames)
 
 
 def perception_plugin(runtime: Runtime) -> PerceptionService:
