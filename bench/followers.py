@@ -283,17 +283,19 @@ def main(argv: list[str] | None = None) -> int:
     sections = []
     for backend in backends:
         with database(backend) as uri:
-            after = before = None
-            if not args.no_writes:
-                print(f"[{backend}] measuring writes per frame ...", file=sys.stderr)
-                after = asyncio.run(count_writes(uri, f"after_{os.getpid()}", args.frames))
-                before = writes_before(args.before, uri, args.frames) if args.before else None
+            # Delays first: the old revision's fat writes leave the database busy for a while
+            # (SQLite checkpoints, PostgreSQL autovacuum), which would slow the first run.
             print(f"[{backend}] measuring visibility delays ...", file=sys.stderr)
             rows = [
                 {"run": run + 1, "follower": i + 1, **row}
                 for run in range(args.repeat)
                 for i, row in enumerate(visibility(uri, args.frames, args.poll_ms / 1000, run))
             ]
+            after = before = None
+            if not args.no_writes:
+                print(f"[{backend}] measuring writes per frame ...", file=sys.stderr)
+                after = asyncio.run(count_writes(uri, f"after_{os.getpid()}", args.frames))
+                before = writes_before(args.before, uri, args.frames) if args.before else None
         writes: list[list[object]] = []
         if after is not None:
             row: list[object] = [

@@ -301,8 +301,8 @@ class AnchorStore(WorkingSet):
 
     async def _apply_recent(self, docs: list[dict[str, Any]], head: int | None) -> int:
         """Apply the followers' copies of new commits in order, up to ``head`` (``None``:
-        as far as the log goes); a commit that is missing there, or does not fit this state
-        as a delta, is read from the log. Returns how many commits were applied."""
+        as far as the log goes); a commit missing there is read from the log. Returns how
+        many commits were applied."""
         assert self._mongo_log is not None
         by_seq = {int(d["seq"]): d for d in docs if "seq" in d}
         applied = 0
@@ -331,14 +331,16 @@ class AnchorStore(WorkingSet):
         async with stream:
             await self.catch_up()  # what was committed before the stream opened
             async for change in stream:
-                try:
-                    commit = self._decoder.decode(change["fullDocument"])
-                except (InvalidAnchorError, KeyError) as exc:
-                    log.error("cannot read a commit of the change stream: %s", exc)
-                    continue
                 async with self._lock:
-                    if commit.seq > self.revision + 1:
-                        await self._catch_up()
+                    try:
+                        doc = change["fullDocument"]
+                        if int(doc["seq"]) > self.revision + 1:
+                            await self._catch_up()
+                        # Decoded on the state it follows: its deltas need that.
+                        commit = self._decoder.decode(doc)
+                    except (InvalidAnchorError, KeyError, TypeError, ValueError) as exc:
+                        log.error("cannot read a commit of the change stream: %s", exc)
+                        continue
                     self.receive(commit)
         return True
 
