@@ -97,7 +97,8 @@ async def count_writes(uri: str, database: str, frames: int) -> dict[str, float]
 
     monitoring.register(Listener())
     rng = np.random.default_rng(0)
-    async with AnchorStore(StoreConfig(uri, database=database)) as store:
+    # A long timeout: the revision before the log (--before) scans FerretDB for seconds.
+    async with AnchorStore(StoreConfig(uri, database=database, timeout_s=60.0)) as store:
         layer = SemanticLayer(store)
         await layer.start()
         manager = AnchorManager(store)
