@@ -1,7 +1,8 @@
 """Scores of a replayed recording: what became of each percept against its ``truth`` id.
 
 Scored as if the anchor space held none of the recording's objects before it (a fresh
-database, or ``--local``). Objects are ``(run, truth)`` pairs; percepts of no object
+database, or ``--local``). Objects are ``(run, truth)`` pairs and anchors ``(run, symbol)``
+pairs: runs are scored as separate episodes; percepts of no object
 (``truth`` 0) and of unknown ones are not scored. Per family, and over everything:
 
 * **acquire accuracy**: an object's first sighting got a *new* anchor (``acquired``, with a
@@ -115,7 +116,8 @@ def score(
                 continue
             obj = (frame.run, truth)
             number = numbers.setdefault(obj, len(numbers) + 1)
-            seen.append((number, outcome.symbol))
+            # Anchors are scoped to their run too: each run is its own episode.
+            seen.append((number, f"{frame.run}\x00{outcome.symbol}"))
             first = owner.setdefault((frame.run, outcome.symbol), obj)
             expected = anchor_of.get(obj)
             for family in families:

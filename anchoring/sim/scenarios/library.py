@@ -278,6 +278,44 @@ def moved_unseen(seed: int) -> Scenario:
     )
 
 
+def replaced(seed: int) -> Scenario:
+    """An object is taken away and another is put down where it stood: of another class
+    (even seeds), or of the same class in another colour (odd seeds). The newcomer is a new
+    object: it must get an anchor of its own."""
+    rng = np.random.default_rng([seed, 8])
+    table = Table()
+    placer = _Placer(rng, table)
+    first = TABLE_CATEGORIES[int(rng.integers(len(TABLE_CATEGORIES)))]
+    xy = placer.place(first)
+    gone = _obj(1, first, table, xy, rng)
+    if seed % 2 == 0:
+        second = str(rng.choice([c for c in TABLE_CATEGORIES if c != first]))
+        newcomer = _obj(2, second, table, xy, rng)
+        what = f"a {second}"
+    else:
+        base = CATALOG[first].color
+        # Hue rotated by a third of the circle: as far from the first as a colour gets.
+        color = (base[2], base[0], base[1]) if len(set(base)) > 1 else (200, 40, 40)
+        newcomer = make_object(2, first, table, xy[0], xy[1], yaw=gone.yaw, color=color)
+        what = f"a {first} of colour {color}"
+    others = _background(
+        rng, placer, table=table, first_id=3, n=int(rng.integers(2, 5)), exclude=(first,)
+    )
+    leave = float(rng.uniform(1.0, 2.5))
+    back = leave + float(rng.uniform(1.0, 3.0))
+    tracks = [
+        Track(gone, disappear=leave),
+        Track(newcomer, appear=back),
+        *others,
+    ]
+    return Scenario(
+        "replaced",
+        seed,
+        _sequence(tracks, table),
+        (f"{first} #1 taken away at {leave:.1f}s; {what} (#2) put there at {back:.1f}s",),
+    )
+
+
 def _light(rng: np.random.Generator) -> Lighting:
     tint = tuple(float(v) for v in rng.uniform(0.75, 1.2, size=3))
     return Lighting(
@@ -414,6 +452,7 @@ BUILDERS: Final[dict[str, Callable[[int], Scenario]]] = {
     "twins": twins,
     "leave_return": leave_return,
     "moved_unseen": moved_unseen,
+    "replaced": replaced,
     "lighting": lighting,
     "mixed": mixed,
     "pan": pan,

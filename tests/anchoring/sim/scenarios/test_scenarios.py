@@ -86,6 +86,18 @@ def test_objects_leave_the_view_and_come_back(name: str, moved: bool) -> None:
     assert (math.dist(before, after) > 0.2) is moved
 
 
+@pytest.mark.parametrize(("seed", "same_class"), [(4, False), (5, True)])
+def test_replaced_puts_another_object_where_one_was_taken_away(seed: int, same_class: bool) -> None:
+    sc = build("replaced", seed)
+    gone, newcomer = sc.sequence.tracks[:2]
+    assert (gone.obj.category == newcomer.obj.category) is same_class
+    assert gone.obj.color != newcomer.obj.color or not same_class
+    assert newcomer.appear > gone.disappear  # never both in view
+    assert math.dist(gone.obj.position[:2], newcomer.obj.position[:2]) < 1e-9
+    during = render(sc.sequence.scene_at((gone.disappear + newcomer.appear) / 2)).truth
+    assert {t.object_id for t in during if t.visible}.isdisjoint({1, 2})
+
+
 def test_lighting_changes_shift_the_colours() -> None:
     sc = build("lighting", 3)
     (t1, _), _ = sc.sequence.lighting_changes
