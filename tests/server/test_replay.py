@@ -65,3 +65,26 @@ def test_an_unreachable_server_is_an_error_not_a_traceback(recording: Path) -> N
     assert done.returncode == 1
     assert "cannot replay into ws://127.0.0.1:9/" in done.stderr
     assert "Traceback" not in done.stderr
+
+
+BAD_FRAMES_ARGS = [
+    ({"after": "yesterday"}, "'after' must be a number"),
+    ({"limit": 5000}, "'limit' must be between 1 and 1024"),
+    ({"limit": 2.5}, "'limit' must be an integer"),
+    ({"partition": 7}, "'partition' must be a string"),
+    ({"since": 1.0}, "unknown argument(s) 'since'"),
+]
+
+
+def test_the_frames_service_names_a_bad_argument(
+    start_server: Callable[..., RunningServer], ros: Callable[[RunningServer], Any]
+) -> None:
+    import roslibpy
+
+    client = ros(start_server(ANCHOR_SEED_ANCHORS="0"))
+    service = roslibpy.Service(client, "/anchoring/perception/frames", "any")
+    assert service.call(roslibpy.ServiceRequest({}), timeout=10) == {"frames": [], "kept": 0}
+    for args, message in BAD_FRAMES_ARGS:
+        with pytest.raises(roslibpy.core.ServiceException) as refused:
+            service.call(roslibpy.ServiceRequest(args), timeout=10)
+        assert message in str(refused.value), args
