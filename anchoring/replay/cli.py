@@ -2,7 +2,7 @@
 
 ::
 
-    anchor-replay FILE [--url ws://127.0.0.1:9090/ | --local [--no-tracker]]
+    anchor-replay FILE [--url ws://127.0.0.1:9090/ | --local [--no-tracker] [--model FILE]]
                   [--speed recorded|max] [--window N] [--json] [--quiet]
 
 Over the wire (default), the recording's frames are published on ``/anchoring/percepts``
@@ -51,15 +51,20 @@ def _outcomes(values: Sequence[Mapping[str, Any]]) -> list[Outcome]:
 
 
 async def replay_local(
-    frames: Sequence[RecordedFrame], *, tracker: bool = True
+    frames: Sequence[RecordedFrame], *, tracker: bool = True, model_path: Path | None = None
 ) -> list[list[Outcome] | None]:
-    """Anchor ``frames`` in this process as the server does (the shipped model and, unless
-    ``tracker`` is false, the tracker of unperceived anchors), an anchor space per run."""
+    """Anchor ``frames`` in this process as the server does (the shipped model, or the one
+    at ``model_path``, and, unless ``tracker`` is false, the tracker of unperceived
+    anchors), an anchor space per run.
+
+    Raises:
+        MatchModelError: the model cannot be loaded.
+    """
     from anchoring.management import AnchorManager, MemorySpace
-    from anchoring.matching.model import load_default_model
+    from anchoring.matching.model import load_default_model, load_model
     from anchoring.tracking import AnchorTracker
 
-    model = load_default_model()
+    model = load_model(model_path) if model_path is not None else load_default_model()
     managers: dict[str, AnchorManager] = {}
     out: list[list[Outcome] | None] = []
     for frame in frames:
@@ -148,11 +153,14 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument(
         "--no-tracker", action="store_true", help="--local: without the tracker (the server has it)"
     )
+    parser.add_argument("--model", type=Path, help="--local: this match model file")
     parser.add_argument("--speed", choices=["max", "recorded"], default="max")
     parser.add_argument("--window", type=int, default=32, help="frames in flight at --speed max")
     parser.add_argument("--json", action="store_true", help="print the scores as JSON")
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
     args = parser.parse_args(argv)
+    if args.model is not None and not args.local:
+        parser.error("--model applies to --local (a server loads its own model)")
     if not 1 <= args.window <= 64:
         parser.error("--window must be between 1 and 64 (the server queues 64 frames)")
     try:
@@ -167,7 +175,9 @@ def main(argv: list[str] | None = None) -> int:
     ) as bar:
         try:
             if args.local:
-                outcomes = asyncio.run(replay_local(frames, tracker=not args.no_tracker))
+                outcomes = asyncio.run(
+                    replay_local(frames, tracker=not args.no_tracker, model_path=args.model)
+                )
             else:
                 outcomes = asyncio.run(
                     replay_server(
