@@ -135,16 +135,19 @@ class CommitDecoder:
         self.history_limit = history_limit
         self.awaiting_: set[str] = set()
 
-    def decode(self, doc: Mapping[str, Any], overlay: Mapping[str, Anchor | None] = {}) -> Commit:
+    def decode(
+        self, doc: Mapping[str, Any], overlay: Mapping[str, Anchor | None] | None = None
+    ) -> Commit:
         """The commit of ``doc``, its deltas added to ``overlay`` (anchors that commits
         decoded before it changed; ``None``: deleted) or else to the state.
 
         Raises:
             InvalidAnchorError: the document is not a commit of this format.
         """
+        changed = overlay if overlay is not None else {}
         try:
             ops = [
-                op for entry in doc.get("ops", ()) if (op := self._op(entry, overlay)) is not None
+                op for entry in doc.get("ops", ()) if (op := self._op(entry, changed)) is not None
             ]
             raw_lease = doc.get("lease")
             lease = (
