@@ -40,6 +40,7 @@ MESSAGE_TYPE: Final = "anchoring_msgs/PerceptArray"
 FRAMES: Final = "/anchoring/perception/frames"
 STATUS: Final = "/anchoring/perception/status"
 SETTLE_S: Final = 60.0  # how long a window may take the server
+POLL_S: Final = 0.02
 
 
 class ReplayError(AnchoringError):
@@ -127,9 +128,10 @@ async def _handled(client: Any) -> int:
 
 async def _settle(client: Any, target: int) -> None:
     deadline = time.monotonic() + SETTLE_S
-    while await _handled(client) < target:  # each check is a round trip to the server
+    while await _handled(client) < target:
         if time.monotonic() > deadline:
             raise ReplayError(f"the server did not deal with the frames in {SETTLE_S:.0f} s")
+        await asyncio.sleep(POLL_S)  # the server is anchoring: ask again shortly
 
 
 async def _collect(client: Any, after: float, into: dict[float, list[Outcome]]) -> float:
