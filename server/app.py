@@ -92,6 +92,8 @@ def create_app(
             database=settings.database,
             timeout_s=settings.db_timeout_s,
             history_limit=settings.history_limit,
+            follow_poll_s=settings.follow_poll_ms / 1000,
+            retention_s=settings.log_retention_s,
         )
     )
     hub = Hub(settings.rosbridge_config(), error_mapper=wire_text)

@@ -11,6 +11,8 @@
 | ``ANCHOR_SEED`` | ``0`` | random seed of that space |
 | ``ANCHOR_DB_TIMEOUT`` | ``5`` | seconds, timeout of every database call |
 | ``ANCHOR_HISTORY_LIMIT`` | ``64`` | volatile-history entries kept per anchor |
+| ``ANCHOR_FOLLOW_POLL_MS`` | ``20`` | ms between polls for others' commits (FerretDB; 0: off) |
+| ``ANCHOR_LOG_RETENTION`` | ``10`` | seconds superseded commits stay in the log |
 | ``ROSBRIDGE_AUTH_TOKEN`` | unset | turns authentication on (see PROTOCOL.md) |
 | ``ROSBRIDGE_MAX_MESSAGE_SIZE`` | ``4194304`` | bytes, largest incoming message |
 | ``ANCHOR_LOG_LEVEL`` | ``info`` | debug, info, warning, error |
@@ -60,6 +62,8 @@ class Settings:
     seed: int = 0
     db_timeout_s: float = 5.0
     history_limit: int = 64
+    follow_poll_ms: float = 20.0
+    log_retention_s: float = 10.0
     auth_token: str | None = None
     max_message_size: int = 4 * 1024 * 1024
     log_level: str = "info"
@@ -82,6 +86,8 @@ class Settings:
             seed=_int(env, "ANCHOR_SEED", 0),
             db_timeout_s=_float(env, "ANCHOR_DB_TIMEOUT", 5.0),
             history_limit=_int(env, "ANCHOR_HISTORY_LIMIT", 64),
+            follow_poll_ms=_float(env, "ANCHOR_FOLLOW_POLL_MS", 20.0),
+            log_retention_s=_float(env, "ANCHOR_LOG_RETENTION", 10.0),
             auth_token=env.get("ROSBRIDGE_AUTH_TOKEN") or None,
             max_message_size=_int(env, "ROSBRIDGE_MAX_MESSAGE_SIZE", 4 * 1024 * 1024),
             log_level=(env.get("ANCHOR_LOG_LEVEL") or "info").lower(),
@@ -90,6 +96,10 @@ class Settings:
             raise SettingsError("ANCHOR_PORT and ANCHOR_DB_PORT must be TCP ports")
         if settings.seed_anchors < 0:
             raise SettingsError("ANCHOR_SEED_ANCHORS must be >= 0")
+        if not 0 <= settings.follow_poll_ms <= 60_000:
+            raise SettingsError("ANCHOR_FOLLOW_POLL_MS must be between 0 and 60000")
+        if not 0 <= settings.log_retention_s <= 86_400:
+            raise SettingsError("ANCHOR_LOG_RETENTION must be between 0 and 86400 seconds")
         if settings.log_level not in {"debug", "info", "warning", "error"}:
             raise SettingsError("ANCHOR_LOG_LEVEL must be debug, info, warning or error")
         return settings
