@@ -316,6 +316,36 @@ def replaced(seed: int) -> Scenario:
     )
 
 
+def swapped(seed: int) -> Scenario:
+    """Two different objects are taken out of view together and put back in each other's
+    places: only appearance tells which is which (location says the opposite)."""
+    rng = np.random.default_rng([seed, 9])
+    table = Table()
+    placer = _Placer(rng, table)
+    first, second = (str(c) for c in rng.choice(TABLE_CATEGORIES, size=2, replace=False))
+    xy1 = placer.place(first)
+    xy2 = placer.place(second, away_from=xy1, min_distance=0.2)
+    a, b = _obj(1, first, table, xy1, rng), _obj(2, second, table, xy2, rng)
+    others = _background(
+        rng, placer, table=table, first_id=3, n=int(rng.integers(2, 5)), exclude=(first, second)
+    )
+    leave = float(rng.uniform(1.0, 2.5))
+    back = leave + float(rng.uniform(1.5, 3.5))
+    tracks = [
+        _away_and_back(a, leave, back, _on_table(table, a, xy2)),
+        _away_and_back(b, leave, back, _on_table(table, b, xy1)),
+        *others,
+    ]
+    apart = math.dist(xy1, xy2) * 100
+    return Scenario(
+        "swapped",
+        seed,
+        _sequence(tracks, table),
+        (f"{first} #1 and {second} #2, {apart:.0f} cm apart, swapped out of view "
+         f"{leave:.1f}-{back:.1f}s",),
+    )  # fmt: skip
+
+
 def _light(rng: np.random.Generator) -> Lighting:
     tint = tuple(float(v) for v in rng.uniform(0.75, 1.2, size=3))
     return Lighting(
@@ -453,6 +483,7 @@ BUILDERS: Final[dict[str, Callable[[int], Scenario]]] = {
     "leave_return": leave_return,
     "moved_unseen": moved_unseen,
     "replaced": replaced,
+    "swapped": swapped,
     "lighting": lighting,
     "mixed": mixed,
     "pan": pan,

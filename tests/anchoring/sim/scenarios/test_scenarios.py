@@ -98,6 +98,18 @@ def test_replaced_puts_another_object_where_one_was_taken_away(seed: int, same_c
     assert {t.object_id for t in during if t.visible}.isdisjoint({1, 2})
 
 
+def test_swapped_objects_come_back_in_each_others_places() -> None:
+    sc = build("swapped", 3)
+    a, b = sc.sequence.tracks[:2]
+    assert a.obj.category != b.obj.category
+    end = sc.sequence.times()[-1]
+    assert sc.sequence.scene_pose(1, end)[0][:2] == pytest.approx(b.obj.position[:2])
+    assert sc.sequence.scene_pose(2, end)[0][:2] == pytest.approx(a.obj.position[:2])
+    middle = (a.keys[1].t + a.keys[-1].t) / 2
+    visible = {t.object_id for t in render(sc.sequence.scene_at(middle)).truth if t.visible}
+    assert visible.isdisjoint({1, 2})
+
+
 def test_lighting_changes_shift_the_colours() -> None:
     sc = build("lighting", 3)
     (t1, _), _ = sc.sequence.lighting_changes
