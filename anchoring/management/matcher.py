@@ -21,9 +21,11 @@ For the percepts of one frame (§4.4, §5.1):
 
 from __future__ import annotations
 
+import math
 import time
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
+from typing import Final
 
 import numpy as np
 from numpy.typing import NDArray
@@ -78,6 +80,18 @@ class MatchConfig:
     batch_relaxed: bool = True
     threshold: float = 0.0
     time_scale_s: float = TIME_SCALE_S
+    # Re-acquisition by appearance alone (issue 11: "appearance re-acquires what location
+    # alone cannot"): a percept the model matched to nothing takes a candidate anchor last
+    # seen between ``stale_s`` and ``appearance_window_s`` ago (it left the view lately, it
+    # is not an anchor unseen for days) and at most ``appearance_radius_m`` away, when
+    # their class, colour, size and f-sum similarities are all at least ``appearance_min``
+    # and beat every other candidate's by ``appearance_margin`` (a look-alike makes it
+    # ambiguous: acquire). 0 turns it off. Tuned on seeds 5,000-5,009 (docs/matching.md).
+    appearance_min: float = 0.5
+    appearance_margin: float = 0.15
+    appearance_radius_m: float = 2.0
+    appearance_window_s: float = 300.0
+    stale_s: float = 1.0
 
 
 @dataclass(frozen=True, slots=True)
@@ -105,6 +119,7 @@ class MatchStats:
         pairs: (percept, anchor) pairs scored.
         levels: scoring batches run.
         accepted: pairs the model accepted.
+        rescued: percepts re-acquired by appearance alone (``MatchConfig.appearance_min``).
         candidates: candidates found per (percept, level) looked at.
         seconds, cpu_seconds: wall and thread CPU time of the call.
     """
@@ -112,6 +127,7 @@ class MatchStats:
     pairs: int = 0
     levels: int = 0
     accepted: int = 0
+    rescued: int = 0
     candidates: list[int] = field(default_factory=list)
     seconds: float = 0.0
     cpu_seconds: float = 0.0
@@ -248,6 +264,7 @@ class FrameMatcher:
         acc_s: list[NDArray[np.int32]] = []
         acc_score: list[NDArray[np.float64]] = []
         acc_level: list[NDArray[np.int64]] = []
+        rejected: list[tuple[NDArray[np.intp], NDArray[np.int32], NDArray[np.float64]]] = []
         taken = self._taken(n)
         try:
             for stage in self._stages():
@@ -285,8 +302,20 @@ class FrameMatcher:
                     acc_score.append(scores[ok])
                     acc_level.append(found.level[ok])
                     has_match[p[ok]] = True
+                if cfg.appearance_min > 0 and not ok.all():
+                    rejected.append((p[~ok], slots[~ok], X[~ok]))
         finally:
             taken.release()
+        if rejected:
+            rescued = _by_appearance(has_match, rejected, cfg)
+            if rescued is not None:
+                rp, rs = rescued
+                acc_p.append(rp)
+                acc_s.append(rs)
+                # below any pair the model accepted: they win a contested anchor
+                acc_score.append(np.full(len(rp), 1e-6))
+                acc_level.append(np.full(len(rp), len(cfg.levels), dtype=np.int64))
+                stats.rescued = len(rp)
         out = self._assign(n, stats, p=acc_p, slots=acc_s, scores=acc_score, levels=acc_level)
         stats.seconds = time.perf_counter() - start
         stats.cpu_seconds = time.thread_time() - cpu
@@ -331,6 +360,50 @@ class FrameMatcher:
                 chosen[i] = Assignment(i, sym, score, level)
             break
         return [chosen.get(i) or Assignment(i, None) for i in range(n)]
+
+
+_APPEARANCE: Final = (0, 1, 3, 5)  # class, colour, size, f-sum columns of FEATURES
+
+
+def _by_appearance(
+    has_match: NDArray[np.bool_],
+    rejected: list[tuple[NDArray[np.intp], NDArray[np.int32], NDArray[np.float64]]],
+    cfg: MatchConfig,
+) -> tuple[NDArray[np.intp], NDArray[np.int32]] | None:
+    """The (percept, slot) pairs re-acquired by appearance alone (``MatchConfig``), among
+    the pairs the model refused; ``None`` when there are none."""
+    p = np.concatenate([r[0] for r in rejected])
+    slots = np.concatenate([r[1] for r in rejected])
+    X = np.concatenate([r[2] for r in rejected])
+    unmatched = ~has_match[p]
+    if not unmatched.any():
+        return None
+    p, slots, X = p[unmatched], slots[unmatched], X[unmatched]
+    looks = X[:, _APPEARANCE].min(axis=1)
+
+    # Eq 4.5 is 2 / (1 + e^(Δt / τ)), Eq 4.3 e^(-d): Δt in [stale_s, window], d <= radius
+    def time_sim(dt: float) -> float:
+        return 2.0 / (1.0 + math.exp(min(dt / cfg.time_scale_s, 700.0)))
+
+    stale = (X[:, 4] <= time_sim(cfg.stale_s)) & (X[:, 4] >= time_sim(cfg.appearance_window_s))
+    stale &= X[:, 2] >= math.exp(-cfg.appearance_radius_m)
+    out_p: list[int] = []
+    out_s: list[int] = []
+    for i in np.unique(p).tolist():
+        mine = np.flatnonzero(p == i)
+        order = mine[np.argsort(-looks[mine], kind="stable")]
+        best = order[0]
+        second = looks[order[1]] if len(order) > 1 else 0.0
+        if (
+            stale[best]
+            and looks[best] >= cfg.appearance_min
+            and looks[best] - second >= cfg.appearance_margin
+        ):
+            out_p.append(i)
+            out_s.append(int(slots[best]))
+    if not out_p:
+        return None
+    return np.asarray(out_p, dtype=np.intp), np.asarray(out_s, dtype=np.int32)
 
 
 def _best_pairs(
