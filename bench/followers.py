@@ -163,9 +163,11 @@ async def follower(uri: str, database: str, poll_s: float) -> None:
         moved.set()
 
     config = StoreConfig(uri, database=database, follow_poll_s=poll_s)
+    started = time.perf_counter()
     async with AnchorStore(config) as store:
         store.add_listener(heard)
-        print(json.dumps({"ready": store.revision}), flush=True)
+        opened = time.perf_counter() - started
+        print(json.dumps({"ready": store.revision, "open_s": opened}), flush=True)
         head = int(await asyncio.to_thread(sys.stdin.readline))
         while store.revision < head:
             moved.clear()
@@ -223,6 +225,14 @@ def visibility(uri: str, frames: int, poll_s: float, run: int) -> list[dict[str,
         )
     for p in (w, *followers):
         p.wait(timeout=60)
+    # A process that opens the space now: its cold start (it reads the log that is left).
+    late = spawn("follower", uri, database, str(poll_s))
+    opened = read(late)
+    send(late, str(head))
+    read(late)
+    late.wait(timeout=60)
+    for row in rows:
+        row["open_s"] = float(opened["open_s"])
     return rows
 
 
@@ -336,6 +346,13 @@ def main(argv: list[str] | None = None) -> int:
             ],
         )
         p99s = [r["p99"] for r in rows]
+        opens = sorted({(r["run"], r["open_s"]) for r in rows})
+        section += (
+            f"\n\nA process that opens the space after a run ({args.frames} commits written, "
+            "compaction as configured) is loaded in "
+            + ", ".join(f"{o * 1000:.0f}" for _, o in opens)
+            + " ms (one per run; the store's open and log read, not the Python imports)."
+        )
         section += (
             f"\n\nMedian over runs and followers: p50 "
             f"{np.median([r['p50'] for r in rows]):.1f} ms, p99 {np.median(p99s):.1f} ms "
