@@ -200,6 +200,8 @@ class CommitDecoder:
                 raise InvalidAnchorError(f"a {kind.value} without a document")
             self.awaiting_.discard(symbol)
             return Op(kind, symbol, rev, anchor, into)
+        if "tail" in entry and symbol in self.awaiting_:
+            return None  # a delta on a state this reader does not have (module docs)
         doc = _unpack(entry["a"], "an anchor")
         if "tail" not in entry:  # a keyframe
             doc["history"] = _unpack(entry["h"], "a history")["h"] if "h" in entry else []
@@ -208,8 +210,6 @@ class CommitDecoder:
         tail = _unpack(entry["tail"], "a history tail")["h"]
         found = overlay.get(symbol, _MISSING)
         previous = self.state(symbol) if found is _MISSING else found
-        if symbol in self.awaiting_:
-            return None
         if not isinstance(previous, Anchor) or previous.rev != rev - 1:
             have = previous.rev if isinstance(previous, Anchor) else "none"
             log.warning(

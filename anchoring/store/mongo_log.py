@@ -199,12 +199,19 @@ class MongoLog:
             StoreUnavailableError: the database is unreachable.
         """
         head = await self.head()
-        docs = []
-        for seq in range(max(after + 1, head - SLOT_COUNT + 1), head + 1):
-            doc = await call(lambda seq=seq: self.db[SLOTS].find_one({"_id": slot_key(seq)}))  # type: ignore[misc]
-            if doc is not None and doc.get("seq") == seq:
-                docs.append(doc)
+        wanted = range(max(after + 1, head - SLOT_COUNT + 1), head + 1)
+        # One primary-key lookup per slot, at once: a follower behind by k commits waits
+        # one round trip, not k (an $in query would make FerretDB scan the slots).
+        found = await asyncio.gather(*(self._slot(seq) for seq in wanted))
+        docs = [
+            d for n, d in zip(wanted, found, strict=True) if d is not None and d.get("seq") == n
+        ]
         return head, docs
+
+    async def _slot(self, seq: int) -> dict[str, Any] | None:
+        slot = slot_key(seq)
+        doc: dict[str, Any] | None = await call(lambda: self.db[SLOTS].find_one({"_id": slot}))
+        return doc
 
     async def _is_ours(self, seq: int, cid: str) -> bool:
         doc = await call(lambda: self._log.find_one({"_id": log_key(seq)}, {"cid": 1}))

@@ -1,4 +1,5 @@
-"""A roslibpy subscriber of ``/anchoring/anchors`` that tests wait on (never on ``sleep``)."""
+"""roslibpy helpers of the server tests: a subscriber of ``/anchoring/anchors`` that tests
+wait on (never on ``sleep``), and a blocking service call."""
 
 from __future__ import annotations
 
@@ -33,3 +34,14 @@ class Feed:
             assert self._cond.wait_for(lambda: check(self.messages), timeout), (
                 f"/anchoring/anchors: condition not met after {len(self.messages)} messages"
             )
+
+
+def call(
+    client: roslibpy.Ros, service: str, args: dict[str, Any], *, timeout: float = 10
+) -> dict[str, Any]:
+    """Call ``service`` and return its values (roslibpy raises ``ServiceException`` on a
+    ``result: false`` reply)."""
+    result: dict[str, Any] = roslibpy.Service(client, service, "any").call(
+        roslibpy.ServiceRequest(args), timeout=timeout
+    )
+    return result

@@ -12,15 +12,9 @@ import pytest
 import roslibpy
 
 from tests.conftest import RunningServer, launch_server
+from tests.server.feed import call
 
 FIELDS = {"symbol", "class", "synset", "color", "size", "location", "room", "last_seen", "position"}
-
-
-def call(client: roslibpy.Ros, service: str, args: dict[str, Any]) -> dict[str, Any]:
-    result: dict[str, Any] = roslibpy.Service(client, service, "any").call(
-        roslibpy.ServiceRequest(args), timeout=10
-    )
-    return result
 
 
 @pytest.mark.parametrize(

@@ -22,7 +22,7 @@ import roslibpy
 from anchoring.perception.messages import MESSAGE_TYPE, TOPIC, encode_message
 from anchoring.sim.scenarios import ScenarioFrame, build, run_scenario
 from tests.conftest import RunningServer, launch_server
-from tests.server.feed import Feed
+from tests.server.feed import Feed, call
 
 pytestmark = pytest.mark.slow
 
@@ -66,13 +66,6 @@ def seen_at(t: float) -> Callable[[list[dict[str, Any]]], set[str]]:
     return symbols
 
 
-def call(client: roslibpy.Ros, service: str, args: dict[str, Any]) -> dict[str, Any]:
-    result: dict[str, Any] = roslibpy.Service(client, service, "any").call(
-        roslibpy.ServiceRequest(args), timeout=20
-    )
-    return result
-
-
 def last_sightings(frames: list[ScenarioFrame]) -> dict[int, tuple[float, float, float]]:
     """Ground truth: each object's position at its last sighting."""
     out: dict[int, tuple[float, float, float]] = {}
@@ -112,7 +105,7 @@ def test_percepts_become_the_ground_truth_anchors_and_survive_a_restart(
     feed.wait_for(lambda m: len(seen_at(last.t)(m)) == len(last.percepts))
 
     objects = {oid for f in frames for oid in f.labels if oid > 0}
-    found = call(client, "/anchoring/find", {"limit": 100})
+    found = call(client, "/anchoring/find", {"limit": 100}, timeout=20)
     assert found["total"] == len(objects)
     mapping = truth_to_anchors(found["anchors"], frames)
     created = [m["symbol"] for m in feed.messages if m["kind"] == "created"]
@@ -120,7 +113,7 @@ def test_percepts_become_the_ground_truth_anchors_and_survive_a_restart(
 
     # the twins: two anchors of one class, told apart by position
     twins = build("twins", 100).categories()[1]
-    same_class = call(client, "/anchoring/find", {"class": twins})["anchors"]
+    same_class = call(client, "/anchoring/find", {"class": twins}, timeout=20)["anchors"]
     assert {a["symbol"] for a in same_class} >= {mapping[1], mapping[2]}
 
     rest = httpx.get(f"{server.http}/anchors", params={"limit": 100}, timeout=10).json()
@@ -130,7 +123,7 @@ def test_percepts_become_the_ground_truth_anchors_and_survive_a_restart(
     assert len(detail["history"]) == min(seen_frames, 64)
     times = [h["t"] for h in detail["history"]]
     assert times == sorted(times)
-    status = call(client, "/anchoring/perception/status", {})
+    status = call(client, "/anchoring/perception/status", {}, timeout=20)
     assert status["frames"] == len(frames)
     assert status["invalid"] == status["failed"] == 0
 
@@ -138,7 +131,7 @@ def test_percepts_become_the_ground_truth_anchors_and_survive_a_restart(
     server.stop()
     server = servers(database)
     client = ros(server)
-    again = call(client, "/anchoring/find", {"limit": 100})
+    again = call(client, "/anchoring/find", {"limit": 100}, timeout=20)
     assert {a["symbol"] for a in again["anchors"]} == set(mapping.values())
     feed = Feed(client)
     shift = 30.0

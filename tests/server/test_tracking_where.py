@@ -29,7 +29,7 @@ from dialogue_bridge.client import RosbridgeClient
 from dialogue_bridge.dialogue import DialogueBridge, TurnResult
 from dialogue_bridge.understanding import Understander
 from tests.conftest import RunningServer, launch_server
-from tests.server.feed import Feed
+from tests.server.feed import Feed, call
 
 pytestmark = pytest.mark.slow
 
@@ -62,13 +62,6 @@ async def ask(server: RunningServer, utterance: str) -> TurnResult:
         bridge = DialogueBridge(client, Understander(), timeout=30)
         await bridge.refresh_vocabulary()
         return await bridge.handle(utterance)
-
-
-def call(client: roslibpy.Ros, service: str, args: dict[str, Any]) -> dict[str, Any]:
-    result: dict[str, Any] = roslibpy.Service(client, service, "any").call(
-        roslibpy.ServiceRequest(args), timeout=20
-    )
-    return result
 
 
 def publish(client: roslibpy.Ros, frames: list[ScenarioFrame]) -> None:
@@ -122,10 +115,10 @@ def test_the_ball_under_a_cup_is_tracked_with_it_and_found_again_when_revealed(
     publish(client, before)
     feed.wait_for(processed(before[-1].t))
 
-    found = call(client, "/anchoring/find", {"limit": 100})["anchors"]
+    found = call(client, "/anchoring/find", {"limit": 100}, timeout=20)["anchors"]
     ball = anchor_of(feed, before, sc.role("ball"))
     cup = anchor_of(feed, before, sc.role("ball_cup"))
-    where = call(client, "/anchoring/where", {"symbol": ball})
+    where = call(client, "/anchoring/where", {"symbol": ball}, timeout=20)
     assert where["state"] == "tracked"
     best = where["hypotheses"][0]
     assert best["of"] == cup
@@ -139,7 +132,9 @@ def test_the_ball_under_a_cup_is_tracked_with_it_and_found_again_when_revealed(
         math.dist((where["position"]["x"], where["position"]["y"]), (cup_now["x"], cup_now["y"]))
         < 0.06
     )
-    detail = call(client, "/anchoring/get", {"symbol": ball, "history_limit": 200})["anchor"]
+    detail = call(client, "/anchoring/get", {"symbol": ball, "history_limit": 200}, timeout=20)[
+        "anchor"
+    ]
     assert detail["state"] == "tracked"
     assert detail["tracking"]["hypotheses"][0]["of"] == cup
     assert detail["extra"] == {}  # anchoring's state is not the user's free-form data
@@ -170,18 +165,18 @@ def test_the_ball_under_a_cup_is_tracked_with_it_and_found_again_when_revealed(
     # ... and by its symbol, even when the symbol's class word is no category any more
     by_symbol = asyncio.run(ask(server, f"where is {ball.replace('_', ' ').replace('-', ' ')}"))
     assert by_symbol.text == answer.text
-    status = call(client, "/anchoring/tracking/status", {})
+    status = call(client, "/anchoring/tracking/status", {}, timeout=20)
     assert status["frames"] == len(before)
     assert status["beliefs"] >= 1
 
     # the cup is lifted: the ball is perceived again, under its old symbol
     publish(client, after)
     feed.wait_for(processed(after[-1].t))
-    where = call(client, "/anchoring/where", {"symbol": ball})
+    where = call(client, "/anchoring/where", {"symbol": ball}, timeout=20)
     assert where["state"] == "observed"
     assert [h["relation"] for h in where["hypotheses"]] == ["seen"]
     assert anchor_of(feed, after, sc.role("ball")) == ball
-    again = call(client, "/anchoring/get", {"symbol": ball})["anchor"]
+    again = call(client, "/anchoring/get", {"symbol": ball}, timeout=20)["anchor"]
     assert again["tracking"] is None
     assert again["extra"] == {}
 
@@ -203,4 +198,4 @@ def test_where_refuses_bad_calls_with_a_reason(
 ) -> None:
     client = ros(server)
     with pytest.raises(Exception, match=message):
-        call(client, "/anchoring/where", args)
+        call(client, "/anchoring/where", args, timeout=20)

@@ -16,7 +16,7 @@ import pytest
 import roslibpy
 
 from tests.conftest import RunningServer
-from tests.server.feed import Feed
+from tests.server.feed import Feed, call
 
 WAIT_S = 15.0
 
@@ -31,13 +31,6 @@ def heard(feed: Feed, kind: str, symbol: str) -> dict[str, Any]:
     message = find(feed.messages)
     assert message is not None
     return message
-
-
-def call(client: roslibpy.Ros, service: str, args: dict[str, Any]) -> dict[str, Any]:
-    result: dict[str, Any] = roslibpy.Service(client, service, "any").call(
-        roslibpy.ServiceRequest(args), timeout=10
-    )
-    return result
 
 
 @pytest.fixture
