@@ -132,14 +132,6 @@ class CommitLog(Protocol):
         """
         ...
 
-    async def read(self, seq: int) -> Commit | None:
-        """The commit at ``seq``, or ``None`` when there is none (yet).
-
-        Raises:
-            StoreUnavailableError: the database is unreachable.
-        """
-        ...
-
     async def read_run(self, first: int, count: int) -> list[Commit]:
         """The commits ``first .. first + count - 1`` up to the first missing one.
 
@@ -183,9 +175,6 @@ class MemoryLog:
         self.head = commit.seq
         if self.retain:
             self._commits[commit.seq] = commit
-
-    async def read(self, seq: int) -> Commit | None:
-        return self._commits.get(seq)
 
     async def read_run(self, first: int, count: int) -> list[Commit]:
         out = []

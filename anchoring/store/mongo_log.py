@@ -226,16 +226,6 @@ class MongoLog:
         doc: dict[str, Any] | None = await call(lambda: self._log.find_one({"_id": log_key(seq)}))
         return doc
 
-    async def read(self, seq: int) -> Commit | None:
-        """Commit ``seq``, on the reader's state as of the commit before it.
-
-        Raises:
-            StoreUnavailableError: the database is unreachable.
-            InvalidAnchorError: the commit is damaged.
-        """
-        doc = await self.read_doc(seq)
-        return self.decoder.decode(doc) if doc is not None else None
-
     async def read_run(self, first: int, count: int) -> list[Commit]:
         """The commits ``first .. first + count - 1`` up to the first missing one, with one
         range query (a follower that fell behind catches up at the database's throughput,

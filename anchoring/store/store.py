@@ -488,8 +488,5 @@ class _ClosedLog:
     async def append(self, commit: Commit) -> None:
         raise StoreError("the anchor store is not open")
 
-    async def read(self, seq: int) -> Commit | None:
-        raise StoreError("the anchor store is not open")
-
     async def read_run(self, first: int, count: int) -> list[Commit]:
         raise StoreError("the anchor store is not open")
