@@ -264,7 +264,8 @@ class MongoLog:
         return int(doc["seq"]) if doc else 0
 
     async def delete(self, seqs: Sequence[int], *, below: int) -> int:
-        """Delete superseded commits (one scan per thousand) and raise the compaction mark.
+        """Delete superseded commits (one scan per thousand), raise the compaction mark, and
+        drop the heads behind the newest.
 
         Raises:
             StoreUnavailableError: the database is unreachable.
@@ -285,4 +286,9 @@ class MongoLog:
                 await call(
                     lambda: self.db[META].replace_one({"_id": "compacted"}, mark, upsert=True)
                 )
+            # Followers use only the newest head; every process that ever wrote left one, and
+            # each poll reads them all. Those behind the newest can go (a writer's next
+            # publish recreates its own).
+            newest = await self.head()
+            await call(lambda: self.db[HEADS].delete_many({"seq": {"$lt": newest}}))
         return deleted

@@ -15,7 +15,7 @@ from anchoring.errors import (
 )
 from anchoring.model import Anchor, ChangeKind, Observation
 from anchoring.store import AnchorChange, AnchorQuery, AnchorStore, StoreConfig, WriteBatch
-from anchoring.store.mongo_log import LOG
+from anchoring.store.mongo_log import HEADS, LOG
 
 pytestmark = pytest.mark.anyio
 
@@ -203,6 +203,26 @@ async def test_import_many(store: AnchorStore, make_anchor: Callable[..., Anchor
     assert await store.allocate_symbol("pasta") == "pasta-1201"
     with pytest.raises(DuplicateSymbolError):
         await store.import_anchors([make_anchor("pasta-7")])
+
+
+async def test_compaction_drops_the_heads_behind_the_newest(
+    mongo_uri: str, database_name: str, make_anchor: Callable[..., Anchor]
+) -> None:
+    """Every process that wrote leaves a head; followers need only the newest."""
+    for origin in ("p1", "p2", "p3"):  # three processes, one after the other
+        config = StoreConfig(mongo_uri, database=database_name, compact_after=10**9, origin=origin)
+        async with AnchorStore(config) as st:
+            await st.create(make_anchor(f"cup-{origin[1]}"))
+            cup = st.index.get("cup-1")
+            assert cup is not None
+            for step in range(16):  # to a keyframe, so that compaction has work
+                cup = await st.update(cup.replace(last_seen=float(step + 2)))
+            heads = await st.db[HEADS].count_documents({})
+            if origin == "p3":
+                assert heads == 3
+                assert await st.compact(retention_s=0.0) > 0
+                assert [h["_id"] for h in await st.db[HEADS].find({}).to_list(None)] == ["p3"]
+                assert st.index.get("cup-1").last_seen == 17.0  # type: ignore[union-attr]
 
 
 async def test_compaction_keeps_the_newest_lease_and_frame_of_a_partition(
