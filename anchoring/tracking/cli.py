@@ -29,7 +29,8 @@ from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 from typing import Any
 
-from anchoring.sim.scenarios.library import BUILDERS, Scenario, build
+from anchoring.sim.scenarios.families import BUILDERS, build
+from anchoring.sim.scenarios.library import Scenario
 from anchoring.sim.scenarios.runner import ScenarioFrame
 from anchoring.sim.scenarios.unobserved import TRACKING_BUILDERS, build_tracking
 from anchoring.tracking.evaluate import RunResult, aggregate, cache_dir_for, run_once

@@ -153,7 +153,8 @@ def cached_frames(
     Without ``cache_dir`` the scenario is rendered and perceived every time.
     ``progress`` is called with 1 per frame produced (rendered or loaded).
     """
-    confusion = confusion if confusion is not None else ConfusionModel()
+    if confusion is None:
+        confusion = scenario.confusion if scenario.confusion is not None else ConfusionModel()
     path = None
     if cache_dir is not None:
         path = cache_dir / f"{cache_key(scenario, seed, confusion)}.npz"

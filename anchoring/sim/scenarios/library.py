@@ -11,12 +11,18 @@ twins          a mug stands on the table; an identical mug is put down while the
                view; later the first slides a little. Only position tells them apart.
 leave_return   an object is taken out of view and put back at the same place.
 moved_unseen   an object is taken out of view and put back elsewhere on the table.
+replaced       an object is taken away; one of another class, or of the same class in
+               another colour, is put down where it stood.
+swapped        two different objects swap places while out of view.
 lighting       the light changes colour and strength twice (colour histograms shift).
 mixed          a random mix: a slide, a leave-and-return, a late newcomer, a light change,
                while the camera pans a little.
 pan            the camera sweeps over a crowded table: objects leave and enter the view at
                its edges, partly visible; one object is moved while out of view.
 =============  ===============================================================================
+
+The harder families are in :mod:`anchoring.sim.scenarios.hard`, and every family is
+registered in :mod:`anchoring.sim.scenarios.families`.
 
 Objects out of view are parked far to the side of the camera (:data:`OFF_VIEW`), so the
 renderer skips them and the ground truth reports 0 visible pixels.
@@ -32,6 +38,7 @@ from typing import Final
 import numpy as np
 
 from anchoring.perception.frame import Intrinsics
+from anchoring.sim.scenarios.confusion import ConfusionModel
 from anchoring.sim.scenes import (
     CATALOG,
     Camera,
@@ -91,6 +98,7 @@ class Scenario:
     seed: int
     sequence: Sequence
     events: tuple[str, ...] = ()
+    confusion: ConfusionModel | None = None  # the CNN's noise, when not the default one
 
     @property
     def key(self) -> str:
@@ -108,10 +116,20 @@ def default_camera(resolution: tuple[int, int] = RESOLUTION) -> Camera:
 class _Placer:
     """Non-overlapping random places on the table top."""
 
-    def __init__(self, rng: np.random.Generator, table: Table, x_range: float = _X_RANGE) -> None:
+    def __init__(
+        self,
+        rng: np.random.Generator,
+        table: Table,
+        x_range: float = _X_RANGE,
+        *,
+        y_range: tuple[float, float] = _Y_RANGE,
+        gap: float = _GAP,
+    ) -> None:
         self.rng = rng
         self.table = table
         self.x_range = x_range
+        self.y_range = y_range
+        self.gap = gap
         self.placed: list[tuple[float, float, float]] = []
 
     def place(
@@ -126,8 +144,8 @@ class _Placer:
         best: tuple[float, float] = (0.0, 0.0)
         for _ in range(400):
             x = float(self.rng.uniform(-self.x_range, self.x_range))
-            y = float(self.rng.uniform(*_Y_RANGE))
-            free = all(math.hypot(x - px, y - py) > r + pr + _GAP for px, py, pr in self.placed)
+            y = float(self.rng.uniform(*self.y_range))
+            free = all(math.hypot(x - px, y - py) > r + pr + self.gap for px, py, pr in self.placed)
             far = (
                 away_from is None or math.hypot(x - away_from[0], y - away_from[1]) >= min_distance
             )
@@ -478,7 +496,7 @@ def pan(seed: int) -> Scenario:
     return Scenario("pan", seed, _sequence(tracks, table, pan=pan_keys), tuple(events))
 
 
-BUILDERS: Final[dict[str, Callable[[int], Scenario]]] = {
+BASE_BUILDERS: Final[dict[str, Callable[[int], Scenario]]] = {
     "twins": twins,
     "leave_return": leave_return,
     "moved_unseen": moved_unseen,
@@ -488,16 +506,3 @@ BUILDERS: Final[dict[str, Callable[[int], Scenario]]] = {
     "mixed": mixed,
     "pan": pan,
 }
-
-
-def build(name: str, seed: int) -> Scenario:
-    """The scenario ``name`` for ``seed``.
-
-    Raises:
-        KeyError: no scenario has that name.
-    """
-    try:
-        builder = BUILDERS[name]
-    except KeyError:
-        raise KeyError(f"unknown scenario {name!r}; known: {', '.join(BUILDERS)}") from None
-    return builder(seed)

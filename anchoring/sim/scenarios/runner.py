@@ -79,10 +79,12 @@ def run_scenario(
 ) -> Iterator[ScenarioFrame]:
     """Render and perceive every ``stride``-th frame of ``scenario``.
 
-    Class hypotheses follow ``confusion`` (default :class:`ConfusionModel`, top-1 73%,
-    top-5 92%); a spurious segment gets a low-confidence random class.
+    Class hypotheses follow ``confusion`` (default: the scenario's own, else
+    :class:`ConfusionModel`, top-1 73%, top-5 92%); a spurious segment gets a
+    low-confidence random class.
     """
-    confusion = confusion if confusion is not None else ConfusionModel()
+    if confusion is None:
+        confusion = scenario.confusion if scenario.confusion is not None else ConfusionModel()
     pipeline = pipeline if pipeline is not None else scenario_pipeline(scenario)
     rng = np.random.default_rng([seed, 17])
     categories = scenario.categories()
