@@ -11,6 +11,9 @@
 
 Writes ``pairs_table.csv``, ``learning_curves.csv``, ``sequences.csv`` and the plots
 ``learning_curves.png`` and ``sequences.png`` to ``--out``; ``--json`` prints every number.
+
+``anchor-eval families ...`` scores every scenario family of one split instead
+(:mod:`anchoring.matching.family_eval`).
 """
 
 from __future__ import annotations
@@ -38,10 +41,10 @@ from anchoring.matching.classifiers import (
 )
 from anchoring.matching.dataset import PairSet
 from anchoring.matching.experiment import (
-    HELD_OUT_SEEDS,
     TRAIN_SEEDS,
     default_cache_dir,
     held_out_scenarios,
+    held_out_seeds,
     split_by_run,
     training_pairs,
     training_scenarios,
@@ -49,6 +52,7 @@ from anchoring.matching.experiment import (
 from anchoring.matching.metrics import SequenceScores, pair_scores, sequence_scores
 from anchoring.matching.model import MatchModel, export_model, load_default_model
 from anchoring.matching.train import MAX_PAIRS, sample
+from anchoring.sim.scenarios.splits import Split, SplitError, split_of
 
 LABELS: Final = (20, 40, 60, 80, 100, 150, 200, 300, 400)
 REPEATS: Final = 10
@@ -57,6 +61,7 @@ UNLABELLED_POOL: Final = 2000
 
 @dataclass(frozen=True, slots=True)
 class Settings:
+    split: Split
     train_seeds: tuple[int, ...]
     held_out_seeds: tuple[int, ...]
     scenarios: tuple[str, ...] | None
@@ -180,7 +185,7 @@ def sequence_metrics(models: dict[str, MatchModel], settings: Settings) -> list[
     """Sequence metrics of each model on the held-out runs, per scenario and in total."""
     from anchoring.sim.scenarios.cache import cached_frames
 
-    scenarios = held_out_scenarios(settings.held_out_seeds, settings.scenarios)
+    scenarios = held_out_scenarios(settings.held_out_seeds, settings.scenarios, settings.split)
     rows = []
     with _bar(len(scenarios) * (1 + len(models)), "held-out sequences", settings.progress) as bar:
         runs = []
@@ -341,6 +346,7 @@ def evaluate(settings: Settings) -> dict[str, Any]:
             "train_pairs": len(train),
             "test_pairs": len(test),
             "train_seeds": list(settings.train_seeds),
+            "split": str(settings.split),
             "held_out_seeds": list(settings.held_out_seeds),
         },
         "pairs_table": table,
@@ -382,15 +388,26 @@ def _print_human(result: dict[str, Any]) -> None:
                 f"{r['idf1']:.4f}  {r['id_switches']:>8}  {r['false_acquisitions']:>9}  "
                 f"{r['spurious']:>8}"
             )
-    print(f"\nCSV and plots in {result['out']}")
+    print(f"\nSequences: the {d['split']} split, seeds {d['held_out_seeds']}")
+    print(f"CSV and plots in {result['out']}")
 
 
 def _ints(text: str) -> tuple[int, ...]:
     return tuple(int(v) for v in text.split(",") if v.strip())
 
 
+SUBCOMMANDS: Final = {"families": "anchoring.matching.family_eval"}
+
+
 def main(argv: list[str] | None = None) -> int:
+    import importlib
+
     from anchoring.store.embedded import var_dir
+
+    argv = sys.argv[1:] if argv is None else argv
+    if argv and argv[0] in SUBCOMMANDS:
+        command: Any = importlib.import_module(SUBCOMMANDS[argv[0]])
+        return int(command.main(argv[1:]))
 
     parser = argparse.ArgumentParser(prog="anchor-eval", description=__doc__.splitlines()[0])
     parser.add_argument(
@@ -406,8 +423,17 @@ def main(argv: list[str] | None = None) -> int:
         help="scenario frame cache (default: var/cache/scenarios)",
     )
     parser.add_argument("--no-cache", action="store_true", help="render every run again")
+    parser.add_argument(
+        "--split",
+        type=Split,
+        choices=[Split.TUNE, Split.TEST],
+        default=Split.TEST,
+        help="the held-out runs' split (default: test; read tune while changing code)",
+    )
     parser.add_argument("--train-seeds", type=_ints, default=TRAIN_SEEDS)
-    parser.add_argument("--held-out-seeds", type=_ints, default=HELD_OUT_SEEDS)
+    parser.add_argument(
+        "--held-out-seeds", type=_ints, help="seeds of the split (default: its first 4)"
+    )
     parser.add_argument(
         "--scenarios",
         type=lambda s: tuple(s.split(",")),
@@ -439,6 +465,17 @@ def main(argv: list[str] | None = None) -> int:
     for name in args.sequence_models:
         if name != "default" and name not in {c.value for c in SUPERVISED}:
             parser.error(f"unknown sequence model {name!r}")
+    if args.held_out_seeds is None:
+        args.held_out_seeds = held_out_seeds(args.split)
+    try:
+        for seed in args.train_seeds:
+            if split_of(seed) is not Split.TRAIN:
+                raise SplitError(f"training seed {seed} is not in the train split (0-4999)")
+        for seed in args.held_out_seeds:
+            if split_of(seed) is not args.split:
+                raise SplitError(f"held-out seed {seed} is not in the {args.split} split")
+    except SplitError as exc:
+        parser.error(str(exc))
     if args.quick:
         # two training seeds: the 70/30 split is by run, and one run per scenario would all
         # land on the test side
@@ -446,6 +483,7 @@ def main(argv: list[str] | None = None) -> int:
         args.repeats, args.labels = 2, tuple(n for n in args.labels if n <= 40)
     cache = None if args.no_cache else (args.cache or default_cache_dir())
     settings = Settings(
+        args.split,
         args.train_seeds,
         args.held_out_seeds,
         args.scenarios,

@@ -1,11 +1,12 @@
 """The evaluation protocol shared by the training script and ``anchor-eval``.
 
-* **Training runs**: every scenario of :data:`~anchoring.sim.scenarios.BUILDERS` with the
+* **Training runs**: the families of the train split (:func:`training_families`) with the
   seeds :data:`TRAIN_SEEDS`, rendered and perceived, pairs from every :data:`PAIR_STRIDE`-th
   frame. The Fig 4.9 table splits these runs 70/30 *by run* (pairs of one run never sit on
   both sides: consecutive frames are near-duplicates).
-* **Held-out runs**: the same scenarios with :data:`HELD_OUT_SEEDS`, never used for
-  training; the sequence metrics anchor them end to end with :class:`AnchorManager`.
+* **Held-out runs**: the families of the tune or test split with their seeds
+  (:mod:`anchoring.sim.scenarios.splits`), never used for training; the sequence metrics
+  anchor them end to end with :class:`AnchorManager`.
 """
 
 from __future__ import annotations
@@ -17,10 +18,11 @@ from typing import Final
 import numpy as np
 
 from anchoring.matching.dataset import PairSet, scenario_pairs
-from anchoring.sim.scenarios import BUILDERS, ConfusionModel, Scenario, build
+from anchoring.sim.scenarios import AMBIGUOUS, BUILDERS, ConfusionModel, Scenario, build
+from anchoring.sim.scenarios.splits import Split, families, seeds
 
-TRAIN_SEEDS: Final = tuple(range(8))
-HELD_OUT_SEEDS: Final = tuple(range(100, 104))
+TRAIN_SEEDS: Final = tuple(range(8))  # the train split's first seeds
+HELD_OUT_RUNS: Final = 4  # seeds per family of the tune or test split
 PAIR_STRIDE: Final = 2
 TEST_FRACTION: Final = 0.3
 
@@ -31,16 +33,27 @@ def default_cache_dir() -> Path:
     return var_dir() / "cache" / "scenarios"
 
 
+def training_families() -> tuple[str, ...]:
+    """The families pairs are drawn from: the train split's, less the ambiguous ones, whose
+    labels contradict what the features can show (a look-alike at the same spot labelled a
+    new object would teach the model that a returning object is a stranger)."""
+    return tuple(n for n in families(Split.TRAIN, BUILDERS) if n not in AMBIGUOUS)
+
+
+def held_out_seeds(split: Split = Split.TEST, runs: int = HELD_OUT_RUNS) -> tuple[int, ...]:
+    return tuple(seeds(split, runs))
+
+
 def training_scenarios(
     seeds: Sequence[int] = TRAIN_SEEDS, names: Sequence[str] | None = None
 ) -> list[Scenario]:
-    return [build(name, seed) for seed in seeds for name in (names or BUILDERS)]
+    return [build(name, seed) for seed in seeds for name in (names or training_families())]
 
 
 def held_out_scenarios(
-    seeds: Sequence[int] = HELD_OUT_SEEDS, names: Sequence[str] | None = None
+    seeds: Sequence[int], names: Sequence[str] | None = None, split: Split = Split.TEST
 ) -> list[Scenario]:
-    return [build(name, seed) for seed in seeds for name in (names or BUILDERS)]
+    return [build(name, seed) for seed in seeds for name in (names or families(split, BUILDERS))]
 
 
 def training_pairs(

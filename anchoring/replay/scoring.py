@@ -9,6 +9,9 @@ pairs: runs are scored as separate episodes; percepts of no object
   symbol no other object had);
 * **re-acquire accuracy**: a later sighting got the object's anchor, the one its first
   sighting got (``reacquired``, same symbol);
+* **the confusion of acquire and re-acquire**: first sightings that re-acquired an anchor
+  (``merged``: the object was taken for another), later sightings that got a new anchor
+  (``split``: the object was not recognised) or another object's anchor (``other``);
 * **identity switches** and **IDF1** (:func:`anchoring.matching.metrics.sequence_scores`);
 * **frames not anchored**: frames the server refused, dropped or never reported.
 """
@@ -49,6 +52,9 @@ class FamilyScores:
     reacquire_ok: int
     id_switches: int
     idf1: float
+    merged: int = 0
+    split: int = 0
+    other: int = 0
 
     @property
     def acquire_accuracy(self) -> float | None:
@@ -68,6 +74,7 @@ class FamilyScores:
                         "accuracy": self.acquire_accuracy},
             "reacquire": {"n": self.reacquire_n, "correct": self.reacquire_ok,
                           "accuracy": self.reacquire_accuracy},
+            "confusion": {"merged": self.merged, "split": self.split, "other": self.other},
             "id_switches": self.id_switches,
             "idf1": self.idf1,
         }  # fmt: skip
@@ -81,6 +88,9 @@ class _Tally:
     acquire_ok: int = 0
     reacquire_n: int = 0
     reacquire_ok: int = 0
+    merged: int = 0
+    split: int = 0
+    other: int = 0
 
 
 def score(
@@ -125,11 +135,14 @@ def score(
                 if expected is None:
                     tally.acquire_n += 1
                     tally.acquire_ok += outcome.action == "acquired" and first == obj
+                    tally.merged += outcome.action != "acquired"
                 else:
                     tally.reacquire_n += 1
                     tally.reacquire_ok += (
                         outcome.action == "reacquired" and outcome.symbol == expected
                     )
+                    tally.split += outcome.action == "acquired"
+                    tally.other += outcome.action != "acquired" and outcome.symbol != expected
             anchor_of.setdefault(obj, outcome.symbol)
         for family in families:
             pairs[family].append(seen)
@@ -147,6 +160,9 @@ def score(
             tally.reacquire_ok,
             sequence.id_switches,
             sequence.idf1,
+            tally.merged,
+            tally.split,
+            tally.other,
         )
     return dict(sorted(out.items(), key=lambda item: (item[0] == ALL, item[0])))
 
@@ -158,13 +174,14 @@ def scores_table(scores: Mapping[str, FamilyScores]) -> str:
         return f"{ok / n:.1%} ({ok}/{n})" if n else "—"
 
     lines = [
-        "| family | frames | not anchored | objects | acquire | re-acquire | ID switches | IDF1 |",
-        "|---|---:|---:|---:|---:|---:|---:|---:|",
+        "| family | frames | not anchored | objects | acquire | re-acquire | merged | split "
+        "| other | ID switches | IDF1 |",
+        "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|",
     ]
     for s in scores.values():
         lines.append(
             f"| {s.family} | {s.frames} | {s.not_anchored} | {s.objects} | "
             f"{rate(s.acquire_ok, s.acquire_n)} | {rate(s.reacquire_ok, s.reacquire_n)} | "
-            f"{s.id_switches} | {s.idf1:.3f} |"
+            f"{s.merged} | {s.split} | {s.other} | {s.id_switches} | {s.idf1:.3f} |"
         )
     return "\n".join(lines)

@@ -2,14 +2,18 @@
 
 ::
 
-    anchor-scenario NAME --runs N --seed S [--json] [--no-tracker | --compare] [--swaps K]
-                    [--jobs J] [--cache DIR | --no-cache] [--plot FILE] [--out FILE] [--view]
-                    [--record FILE]
+    anchor-scenario NAME [--split train|tune|test] [--runs N] [--seed S] [--json]
+                    [--no-tracker | --compare] [--swaps K] [--jobs J] [--cache DIR | --no-cache]
+                    [--plot FILE] [--out FILE] [--view] [--record FILE]
 
 ``NAME`` is a tracking scenario (``apple_hand``, ``shell_game``, ``leave_view``,
 ``taken_away``) or a matching one (``twins``, ``leave_return``, ``moved_unseen``,
-``lighting``, ``mixed``, ``pan``); ``anchor-scenario list`` lists them. Run ``i`` uses seed
-``S + i``. Every run is rendered and perceived by the real pipeline (cached per run under
+``lighting``, ``mixed``, ``pan`` and the harder families of
+:mod:`anchoring.sim.scenarios.hard`); ``anchor-scenario list`` lists them. Runs are drawn
+from one split of the evaluation protocol (:mod:`anchoring.sim.scenarios.splits`; default
+``test``, seeds from 10,000; read ``tune`` while you change code): run ``i`` uses seed
+``S + i``, ``S`` the split's first seed unless given, and every seed must lie in the split.
+Every run is rendered and perceived by the real pipeline (cached per run under
 ``var/cache/scenarios``), then anchored frame by frame by the real manager, with the
 :class:`~anchoring.tracking.AnchorTracker` (default), without it (``--no-tracker``) or both on
 the same frames (``--compare``); ``--view`` tells the tracker the camera's frustum each
@@ -32,6 +36,7 @@ from typing import Any
 from anchoring.sim.scenarios.families import BUILDERS, build
 from anchoring.sim.scenarios.library import Scenario
 from anchoring.sim.scenarios.runner import ScenarioFrame
+from anchoring.sim.scenarios.splits import Split, SplitError, check_family, seeds
 from anchoring.sim.scenarios.unobserved import TRACKING_BUILDERS, build_tracking
 from anchoring.tracking.evaluate import RunResult, aggregate, cache_dir_for, run_once
 from anchoring.tracking.tracker import AnchorTracker
@@ -227,8 +232,15 @@ def summary_table(summaries: dict[str, dict[str, Any]]) -> str:
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="anchor-scenario", description=__doc__.splitlines()[0])
     parser.add_argument("name", help="scenario name, or 'list'")
+    parser.add_argument(
+        "--split",
+        type=Split,
+        choices=list(Split),
+        default=Split.TEST,
+        help="which seeds and families (default: test; read tune while changing code)",
+    )
     parser.add_argument("--runs", type=int, default=10)
-    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--seed", type=int, help="first seed (default: the split's first)")
     parser.add_argument("--json", action="store_true", help="print every number as JSON")
     mode = parser.add_mutually_exclusive_group()
     mode.add_argument("--no-tracker", action="store_true", help="anchor without the tracker")
@@ -256,6 +268,12 @@ def main(argv: list[str] | None = None) -> int:
         return 0
     if args.runs < 1:
         parser.error("--runs must be >= 1")
+    try:
+        args.seed = seeds(args.split, args.runs, args.seed).start
+        check_family(args.split, args.name)
+    except SplitError as exc:
+        print(f"anchor-scenario: {exc}", file=sys.stderr)
+        return 2
     modes = ["tracker", "no_tracker"] if args.compare else (
         ["no_tracker"] if args.no_tracker else ["tracker"]
     )  # fmt: skip
@@ -273,7 +291,10 @@ def main(argv: list[str] | None = None) -> int:
         except (KeyError, ValueError) as exc:
             print(f"anchor-scenario: {exc.args[0] if exc.args else exc}", file=sys.stderr)
             return 2
-        print(f"{args.record}: {count} frames of {args.runs} runs of {args.name}")
+        print(
+            f"{args.record}: {count} frames of {args.runs} runs of {args.name} "
+            f"({args.split} split, seeds {args.seed}-{args.seed + args.runs - 1})"
+        )
         return 0
     try:
         results = run_scenarios(
@@ -293,6 +314,7 @@ def main(argv: list[str] | None = None) -> int:
     summaries = {m: aggregate(r) for m, r in results.items()}
     doc = {
         "scenario": args.name,
+        "split": str(args.split),
         "runs": args.runs,
         "seed": args.seed,
         "swaps": args.swaps,
@@ -312,7 +334,7 @@ def main(argv: list[str] | None = None) -> int:
         print(json.dumps(doc, indent=1, default=str))
     else:
         title = args.name + (f" ({args.swaps} swaps)" if args.swaps else "")
-        print(f"{title}: {args.runs} runs from seed {args.seed}\n")
+        print(f"{title}: {args.runs} runs of the {args.split} split from seed {args.seed}\n")
         print(summary_table(summaries))
     return 0
 

@@ -32,8 +32,8 @@ def _scores(*args: str) -> dict[str, Any]:
 def recording(tmp_path_factory: pytest.TempPathFactory) -> Path:
     path = tmp_path_factory.mktemp("replay") / "moved_unseen.jsonl"
     done = _run(
-        "-m", "anchoring.tracking.cli", "moved_unseen", "--runs", "1", "--seed", "3",
-        "--record", str(path), "--no-cache", "--quiet",
+        "-m", "anchoring.tracking.cli", "moved_unseen", "--runs", "1", "--split", "train",
+        "--seed", "3", "--record", str(path), "--no-cache", "--quiet",
     )  # fmt: skip
     assert done.returncode == 0, done.stderr
     return path

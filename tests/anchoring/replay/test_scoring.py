@@ -39,25 +39,49 @@ A, R = "acquired", "reacquired"
         pytest.param(  # two objects, anchored right throughout
             [_frame([1, 2]), _frame([1, 2])],
             [_outcomes(("a-1", A), ("b-1", A)), _outcomes(("a-1", R), ("b-1", R))],
-            {"acquire": (2, 2), "reacquire": (2, 2), "switches": 0, "idf1": 1.0},
+            {
+                "acquire": (2, 2),
+                "reacquire": (2, 2),
+                "switches": 0,
+                "idf1": 1.0,
+                "confusion": (0, 0, 0),
+            },
             id="right",
         ),
         pytest.param(  # object 2 re-acquired object 1's anchor at its first sighting
             [_frame([1]), _frame([2])],
             [_outcomes(("a-1", A)), _outcomes(("a-1", R))],
-            {"acquire": (2, 1), "reacquire": (0, 0), "switches": 0, "idf1": 0.5},
+            {
+                "acquire": (2, 1),
+                "reacquire": (0, 0),
+                "switches": 0,
+                "idf1": 0.5,
+                "confusion": (1, 0, 0),
+            },
             id="replaced at the same spot",
         ),
         pytest.param(  # object 1 seen again, given a new anchor, then that one again
             [_frame([1]), _frame([1]), _frame([1])],
             [_outcomes(("a-1", A)), _outcomes(("a-2", A)), _outcomes(("a-2", R))],
-            {"acquire": (1, 1), "reacquire": (2, 0), "switches": 1, "idf1": 2 / 3},
+            {
+                "acquire": (1, 1),
+                "reacquire": (2, 0),
+                "switches": 1,
+                "idf1": 2 / 3,
+                "confusion": (0, 1, 1),
+            },
             id="moved while unseen",
         ),
         pytest.param(  # clutter (0) and unknown percepts (None) are not scored
             [_frame([0, None, 1])],
             [_outcomes(("x-1", A), ("y-1", A), ("a-1", A))],
-            {"acquire": (1, 1), "reacquire": (0, 0), "switches": 0, "idf1": 1.0},
+            {
+                "acquire": (1, 1),
+                "reacquire": (0, 0),
+                "switches": 0,
+                "idf1": 1.0,
+                "confusion": (0, 0, 0),
+            },
             id="clutter",
         ),
     ],
@@ -70,6 +94,7 @@ def test_scores(
     assert (result.reacquire_n, result.reacquire_ok) == expected["reacquire"]
     assert result.id_switches == expected["switches"]
     assert result.idf1 == pytest.approx(expected["idf1"])
+    assert (result.merged, result.split, result.other) == expected["confusion"]
 
 
 def test_families_and_runs_are_scored_apart() -> None:

@@ -29,8 +29,8 @@ def test_the_apple_keeps_its_anchor_only_with_the_tracker(
 ) -> None:
     plot = tmp_path / "apple.png"
     doc = _run(
-        capsys, "apple_hand", "--runs", "1", "--seed", "1", "--compare", "--cache", str(cache),
-        "--plot", str(plot),
+        capsys, "apple_hand", "--runs", "1", "--split", "train", "--seed", "1", "--compare",
+        "--cache", str(cache), "--plot", str(plot),
     )  # fmt: skip
     per_run = doc["per_run"]
     assert isinstance(per_run, dict)
@@ -50,8 +50,8 @@ def test_the_apple_keeps_its_anchor_only_with_the_tracker(
 def test_the_tracker_names_the_cup_that_holds_the_ball(
     capsys: pytest.CaptureFixture[str], cache: Path
 ) -> None:
-    doc = _run(capsys, "shell_game", "--swaps", "3", "--runs", "1", "--seed", "1",
-               "--cache", str(cache))  # fmt: skip
+    doc = _run(capsys, "shell_game", "--swaps", "3", "--runs", "1", "--split", "train",
+               "--seed", "1", "--cache", str(cache))  # fmt: skip
     run = doc["per_run"]["tracker"][0]  # type: ignore[index]
     assert run["checks"]["answer_source"] == "tracker"
     assert run["checks"]["cup_right"] is True
@@ -72,6 +72,10 @@ def test_scenarios_are_listed(capsys: pytest.CaptureFixture[str]) -> None:
     [
         (["juggling"], "unknown"),
         (["twins", "--swaps", "3"], "shell game only"),
+        (["twins", "--seed", "5"], "not all in the test split"),
+        (["apple_hand", "--split", "tune", "--seed", "10000"], "not all in the tune split"),
+        (["clutter", "--split", "tune"], "only in the test split"),
+        (["long_absence", "--split", "train"], "only in the test split"),
     ],
 )
 def test_bad_requests_exit_with_a_reason(
