@@ -13,6 +13,9 @@ svm_rbf            standardised features, C-SVM with an RBF kernel
 mlp                standardised features, MLP with one hidden layer of 12 ReLU units
 knn                standardised features, k-NN with k = 3
 naive_bayes        Gaussian naive Bayes
+hgb                gradient-boosted trees (``HistGradientBoostingClassifier``, 200 rounds of
+                   trees of at most 15 leaves), sigmoid-calibrated on 3-fold
+                   cross-validated scores (``CalibratedClassifierCV``, one final model)
 self_training      self-training around the ν-SVM (HIK), margins made probabilities by a
                    logistic fit (Platt); unlabelled samples are labelled -1
 label_spreading    standardised features, label spreading with a k-NN graph; unlabelled = -1
@@ -36,6 +39,7 @@ class ClassifierName(StrEnum):
     MLP = "mlp"
     KNN = "knn"
     NAIVE_BAYES = "naive_bayes"
+    HGB = "hgb"
     SELF_TRAINING = "self_training"
     LABEL_SPREADING = "label_spreading"
 
@@ -98,6 +102,15 @@ def make_classifier(name: ClassifierName | str, *, random_state: int = 0) -> Any
         return make_pipeline(StandardScaler(), KNeighborsClassifier(n_neighbors=3))
     if kind is ClassifierName.NAIVE_BAYES:
         return GaussianNB()
+    if kind is ClassifierName.HGB:
+        from sklearn.calibration import CalibratedClassifierCV
+        from sklearn.ensemble import HistGradientBoostingClassifier
+
+        trees = HistGradientBoostingClassifier(
+            max_iter=200, max_leaf_nodes=15, learning_rate=0.1, l2_regularization=1.0,
+            early_stopping=False, random_state=random_state,
+        )  # fmt: skip
+        return CalibratedClassifierCV(trees, method="sigmoid", cv=3, ensemble=False)
     if kind is ClassifierName.SELF_TRAINING:
         from anchoring.matching.platt import PlattSvm
 

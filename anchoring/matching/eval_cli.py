@@ -13,7 +13,8 @@ Writes ``pairs_table.csv``, ``learning_curves.csv``, ``sequences.csv`` and the p
 ``learning_curves.png`` and ``sequences.png`` to ``--out``; ``--json`` prints every number.
 
 ``anchor-eval families ...`` scores every scenario family of one split instead
-(:mod:`anchoring.matching.family_eval`).
+(:mod:`anchoring.matching.family_eval`); ``anchor-eval train ...`` retrains the match model
+and chooses it on the tune split (:mod:`anchoring.matching.train`).
 """
 
 from __future__ import annotations
@@ -127,7 +128,8 @@ def pairs_table(train: PairSet, test: PairSet, settings: Settings) -> list[dict[
 
 def learning_curves(train: PairSet, test: PairSet, settings: Settings) -> list[dict[str, Any]]:
     """Fig 4.10: accuracy / F1 against labelled pairs, mean ± std over repeats."""
-    names = (*SUPERVISED, *SEMI_SUPERVISED)
+    # the boosted trees' calibration folds need 3 labels of each class: not a few-label learner
+    names = tuple(c for c in (*SUPERVISED, *SEMI_SUPERVISED) if c is not ClassifierName.HGB)
     rows = []
     total = len(settings.labels) * settings.repeats * len(names)
     with _bar(total, "Fig 4.10 curves", settings.progress) as bar:
@@ -396,7 +398,10 @@ def _ints(text: str) -> tuple[int, ...]:
     return tuple(int(v) for v in text.split(",") if v.strip())
 
 
-SUBCOMMANDS: Final = {"families": "anchoring.matching.family_eval"}
+SUBCOMMANDS: Final = {
+    "families": "anchoring.matching.family_eval",
+    "train": "anchoring.matching.train",
+}
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -26,6 +26,7 @@ from typing import Any, Final
 import numpy as np
 from numpy.typing import NDArray
 
+from anchoring.matching import trees
 from anchoring.matching.classifiers import histogram_intersection
 from anchoring.matching.errors import MatchModelError, NotFittedError
 from anchoring.matching.features import FEATURE_VERSION, FEATURES
@@ -46,7 +47,8 @@ class Kind:
     KNN = "knn"
     GAUSSIAN_NB = "gaussian_nb"
     LABEL_SPREADING = "label_spreading"
-    ALL: Final = ("svm", "mlp", "knn", "gaussian_nb", "label_spreading")
+    TREES = "trees"  # gradient-boosted trees, optionally sigmoid-calibrated
+    ALL: Final = ("svm", "mlp", "knn", "gaussian_nb", "label_spreading", "trees")
 
 
 @dataclass(frozen=True, slots=True, eq=False)
@@ -124,6 +126,8 @@ class MatchModel:
             d = _sqdist(X, ref)
             nearest = np.argpartition(d, min(k, len(ref)) - 1, axis=1)[:, :k]
             return np.asarray(self.arrays["y"][nearest].mean(axis=1), dtype=np.float64)
+        if self.kind == Kind.TREES:
+            return trees.probabilities(dict(self.arrays), int(self.params["depth"]), X)
         if self.kind == Kind.GAUSSIAN_NB:
             theta, var, prior = self.arrays["theta"], self.arrays["var"], self.arrays["prior"]
             jll = np.log(prior)[None, :] - 0.5 * (
@@ -253,12 +257,16 @@ def export_model(estimator: Any, meta: Mapping[str, Any] | None = None) -> Match
     Supported: ``NuSVC``/``SVC`` with the HIK or RBF kernel, ``MLPClassifier``,
     ``KNeighborsClassifier`` (uniform weights, Euclidean), ``GaussianNB``,
     ``SelfTrainingClassifier`` (its final estimator) and ``LabelSpreading``, each optionally
-    behind a ``StandardScaler`` in a ``Pipeline``. Labels must be {0, 1}.
+    behind a ``StandardScaler`` in a ``Pipeline``; ``HistGradientBoostingClassifier``, alone
+    or in a sigmoid ``CalibratedClassifierCV`` (:mod:`anchoring.matching.trees`). Labels
+    must be {0, 1}.
 
     Raises:
         NotFittedError: the estimator is not fitted.
         MatchModelError: the estimator is of a kind that cannot be exported.
     """
+    from sklearn.calibration import CalibratedClassifierCV
+    from sklearn.ensemble import HistGradientBoostingClassifier
     from sklearn.naive_bayes import GaussianNB
     from sklearn.neighbors import KNeighborsClassifier
     from sklearn.neural_network import MLPClassifier
@@ -271,6 +279,12 @@ def export_model(estimator: Any, meta: Mapping[str, Any] | None = None) -> Match
 
     arrays: dict[str, NDArray[Any]] = {}
     est = estimator
+    if isinstance(est, HistGradientBoostingClassifier | CalibratedClassifierCV):
+        classes = [int(c) for c in np.asarray(getattr(est, "classes_", [])).ravel()]
+        if hasattr(est, "classes_") and classes != [0, 1]:
+            raise MatchModelError(f"match labels must be 0 and 1, the estimator has {classes}")
+        packed, tree_params = trees.pack(est)
+        return MatchModel(Kind.TREES, tree_params, packed, dict(meta or {}))
     if isinstance(est, Pipeline):
         steps = [s for _, s in est.steps]
         if len(steps) != 2 or not isinstance(steps[0], StandardScaler):

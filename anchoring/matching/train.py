@@ -1,11 +1,28 @@
-"""Train the match model and write it as project data (``python -m anchoring.matching.train``).
+"""``anchor-eval train``: retrain the match model, choose it on the tune split, write it with
+its training report.
 
-The default model shipped in ``anchoring/matching/data/`` is made by this script from
-generated data only: the training scenario runs of :mod:`anchoring.matching.experiment`
-(rendered synthetic RGB-D sequences, perceived by the real pipeline, CNN-like class noise),
-their labelled (percept, anchor) pairs, and the classifier named by ``--classifier``. The
-ν-SVM's kernel matrix is dense, so at most ``--max-pairs`` pairs are used to fit it: the
-informative ones (:func:`informative`, up to half) and a random sample of the rest.
+::
+
+    anchor-eval train [--classifiers nu_svm_hik,hgb] [--train-runs 24] [--tune-runs 20]
+                      [--families a,b] [--out FILE] [--install] [--jobs J]
+                      [--cache DIR | --no-cache] [--quiet]
+
+1. **Data**: the labelled (percept, anchor) pairs of the train split's unambiguous
+   families (:func:`~anchoring.matching.experiment.training_families`), seeds
+   ``0 … train-runs - 1``: rendered synthetic RGB-D sequences perceived by the real pipeline,
+   with CNN-like class noise (:mod:`anchoring.matching.dataset`).
+2. **Fit** each candidate classifier. A kernel model's Gram matrix is dense, so those
+   (:data:`SAMPLED`) are fitted on at most ``MAX_PAIRS`` pairs: the informative ones
+   (:func:`informative`, up to half) and a random sample of the rest; the others on all.
+3. **Choose** on the tune split: each candidate anchors every tune family
+   (``anchor-eval families --split tune``) and the one with the best mean IDF1 over the
+   unambiguous families wins (ties: the cheaper per call). Its frame cost is measured too.
+4. **Write** the winner to ``--out`` (default ``var/models/match_model.npz``; ``--install``:
+   the shipped ``anchoring/matching/data/default_match_model.npz``), its header's ``meta``
+   holding the report (data, split, hyperparameters, metrics), and the whole comparison
+   next to it as ``.report.json`` and ``.report.md``.
+
+The test split is not read here: report it afterwards with ``anchor-eval families``.
 """
 
 from __future__ import annotations
@@ -14,8 +31,11 @@ import argparse
 import datetime as dt
 import json
 import sys
+import time
+from collections.abc import Sequence
+from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, Final
 
 import numpy as np
 from numpy.typing import NDArray
@@ -24,9 +44,9 @@ from anchoring.matching.classifiers import ClassifierName, make_classifier
 from anchoring.matching.dataset import PairSet
 from anchoring.matching.experiment import (
     PAIR_STRIDE,
-    TRAIN_SEEDS,
     default_cache_dir,
     split_by_run,
+    training_families,
     training_pairs,
     training_scenarios,
 )
@@ -34,7 +54,16 @@ from anchoring.matching.metrics import pair_scores
 from anchoring.matching.model import MatchModel, default_model_path, export_model
 
 DEFAULT_CLASSIFIER = ClassifierName.NU_SVM_HIK
+CANDIDATES: Final = (ClassifierName.NU_SVM_HIK, ClassifierName.HGB)
 MAX_PAIRS = 6000
+TRAIN_RUNS: Final = 24
+TUNE_RUNS: Final = 20
+# Gram-matrix models: fitted on a sample (module docs).
+SAMPLED: Final = frozenset(
+    {ClassifierName.NU_SVM_HIK, ClassifierName.SVM_RBF, ClassifierName.KNN,
+     ClassifierName.SELF_TRAINING, ClassifierName.LABEL_SPREADING}
+)  # fmt: skip
+STALE_TIME_SIM: Final = 0.5  # Eq 4.5 below 0.5: the anchor was unseen for seconds
 
 
 def informative(pairs: PairSet) -> NDArray[np.bool_]:
@@ -42,14 +71,16 @@ def informative(pairs: PairSet) -> NDArray[np.bool_]:
 
     Matches whose anchor was not seen just before, moved, looks different (partial view,
     new light) or was classified differently; non-matches that look alike (colour and
-    size). Consecutive frames otherwise repeat the same easy pairs thousands of times.
+    size); and every pair with an anchor unseen for seconds (a return, or another object
+    put where it stood: one frame per event, lost among thousands of easy pairs).
     """
     X, y = pairs.X, pairs.y
     hard_match = (y == 1) & (
         (X[:, 4] < 0.5) | (X[:, 2] < 0.9) | (X[:, 3] < 0.8) | (X[:, 1] < 0.85) | (X[:, 0] < 0.3)
     )
     look_alike = (y == 0) & (X[:, 1] > 0.8) & (X[:, 3] > 0.7)
-    return np.asarray(hard_match | look_alike, dtype=bool)
+    stale = X[:, 4] < STALE_TIME_SIM
+    return np.asarray(hard_match | look_alike | stale, dtype=bool)
 
 
 def sample(pairs: PairSet, n: int, seed: int = 0) -> NDArray[np.intp]:
@@ -66,71 +97,254 @@ def sample(pairs: PairSet, n: int, seed: int = 0) -> NDArray[np.intp]:
 
 
 def fit(name: ClassifierName, pairs: PairSet, *, max_pairs: int = MAX_PAIRS, seed: int = 0) -> Any:
-    """Fit classifier ``name`` on (a sample of at most ``max_pairs`` of) ``pairs``."""
-    idx = sample(pairs, max_pairs, seed)
+    """Fit classifier ``name`` on ``pairs`` (a sample of ``max_pairs`` for :data:`SAMPLED`)."""
+    idx = sample(pairs, max_pairs, seed) if name in SAMPLED else np.arange(len(pairs))
     return make_classifier(name, random_state=seed).fit(pairs.X[idx], pairs.y[idx])
 
 
-def train_default(
-    name: ClassifierName = DEFAULT_CLASSIFIER,
-    *,
-    seeds: tuple[int, ...] = TRAIN_SEEDS,
-    cache_dir: Path | None = None,
-    max_pairs: int = MAX_PAIRS,
-    progress: bool = True,
-) -> MatchModel:
-    """Generate the training pairs, check the classifier on a 70/30 split, fit it on all."""
-    from sklearn import __version__ as sklearn_version
-    from tqdm import tqdm
+def _json_safe(params: dict[str, Any]) -> dict[str, Any]:
+    out: dict[str, Any] = {}
+    for key, value in params.items():
+        if isinstance(value, bool | int | float | str) or value is None:
+            out[key] = value
+        elif not callable(value) and not hasattr(value, "get_params"):
+            out[key] = str(value)
+        else:
+            out[key] = getattr(value, "__name__", type(value).__name__)
+    return out
 
-    scenarios = training_scenarios(seeds)
-    with tqdm(desc="perceiving training runs", unit="frame", disable=not progress) as bar:
-        pairs = training_pairs(scenarios, cache_dir=cache_dir, progress=bar.update)
-    train, test = split_by_run(pairs)
-    check = pair_scores(test.y, fit(name, train, max_pairs=max_pairs).predict(test.X))
+
+def train(
+    name: ClassifierName,
+    pairs: PairSet,
+    *,
+    seeds: Sequence[int],
+    families: Sequence[str],
+    max_pairs: int = MAX_PAIRS,
+) -> MatchModel:
+    """Check ``name`` on a 70/30 split of ``pairs`` by run, then fit it on all of them."""
+    from sklearn import __version__ as sklearn_version
+
+    train_side, test_side = split_by_run(pairs)
+    check = pair_scores(test_side.y, export_model(fit(name, train_side, max_pairs=max_pairs))
+                        .predict(test_side.X))  # fmt: skip
     estimator = fit(name, pairs, max_pairs=max_pairs)
     meta = {
         "classifier": name.value,
         "trained": dt.datetime.now(dt.UTC).isoformat(timespec="seconds"),
         "sklearn": sklearn_version,
+        "hyperparameters": _json_safe(estimator.get_params(deep=True)),
         "data": {
-            "scenarios": sorted({sc.name for sc in scenarios}),
-            "seeds": list(seeds),
-            "runs": len(scenarios),
+            "split": "train",
+            "scenarios": sorted(families),
+            "seeds": [min(seeds), max(seeds)],
+            "runs": len(families) * len(seeds),
             "pair_stride": PAIR_STRIDE,
             "pairs": len(pairs),
             "matches": int(pairs.y.sum()),
-            "fitted_on": int(min(len(pairs), max_pairs)),
+            "fitted_on": int(min(len(pairs), max_pairs)) if name in SAMPLED else len(pairs),
         },
         "split_70_30": {"accuracy": check.accuracy, "f1": check.f1, "test_pairs": check.n},
     }
     return export_model(estimator, meta)
 
 
+def call_cost_us(model: MatchModel, pairs: int, *, repeats: int = 300) -> float:
+    """Median microseconds of one decision call on ``pairs`` similarity vectors."""
+    X = np.random.default_rng(0).random((pairs, 6))
+    times = []
+    for _ in range(repeats):
+        start = time.perf_counter()
+        model.decision_function(X)
+        times.append(time.perf_counter() - start)
+    return float(np.median(times) * 1e6)
+
+
+@dataclass(frozen=True, slots=True)
+class Candidate:
+    """One trained classifier and how it did on the tune split."""
+
+    name: ClassifierName
+    model: MatchModel
+    tune: dict[str, Any]  # anchor-eval families' summary
+    idf1_mean: float  # over the unambiguous tune families
+    cost_us: dict[str, float]
+
+
+def _tune(
+    model: MatchModel,
+    path: Path,
+    runs: int,
+    *,
+    names: Sequence[str] | None,
+    cache: Path | None,
+    jobs: int,
+    progress: bool,
+) -> tuple[dict[str, Any], float]:
+    from anchoring.matching.family_eval import evaluate, plan, summary
+    from anchoring.sim.scenarios import AMBIGUOUS
+    from anchoring.sim.scenarios.splits import Split
+
+    model.save(path)
+    run = plan(Split.TUNE, runs, names=names, model=path, cache=cache, jobs=jobs)
+    scores = evaluate(run, progress=progress)
+    clear = [s.idf1 for name, s in scores.items() if name in run.families and name not in AMBIGUOUS]
+    return summary(run, scores), float(np.mean(clear))
+
+
+def compare(
+    names: Sequence[ClassifierName],
+    *,
+    train_runs: int = TRAIN_RUNS,
+    tune_runs: int = TUNE_RUNS,
+    work: Path,
+    families: Sequence[str] | None = None,
+    cache: Path | None = None,
+    jobs: int = 1,
+    progress: bool = True,
+) -> list[Candidate]:
+    """Train each of ``names`` on the train split and score it on the tune split (on
+    ``families`` only, when given: a quick check; by default every family of each split).
+
+    Raises:
+        KeyError: an unknown family. SplitError: a test-only family.
+    """
+    from tqdm import tqdm
+
+    from anchoring.sim.scenarios import AMBIGUOUS
+
+    seeds = tuple(range(train_runs))
+    tune_families = tuple(families) if families else None
+    families = [f for f in families if f not in AMBIGUOUS] if families else training_families()
+    scenarios = training_scenarios(seeds, families)
+    with tqdm(desc="perceiving training runs", unit="frame", disable=not progress,
+              file=sys.stderr) as bar:  # fmt: skip
+        pairs = training_pairs(scenarios, cache_dir=cache, progress=bar.update)
+    out = []
+    for name in names:
+        model = train(name, pairs, seeds=seeds, families=families)
+        tune, idf1 = _tune(
+            model, work / f"{name.value}.npz", tune_runs, names=tune_families, cache=cache,
+            jobs=jobs, progress=progress,
+        )  # fmt: skip
+        cost = {f"{n}_pairs": call_cost_us(model, n) for n in (16, 64)}
+        out.append(Candidate(name, model, tune, idf1, cost))
+    return out
+
+
+def best(candidates: Sequence[Candidate]) -> Candidate:
+    """The best mean tune IDF1; a tie within 0.001 goes to the cheaper call."""
+    top = max(c.idf1_mean for c in candidates)
+    near = [c for c in candidates if c.idf1_mean >= top - 1e-3]
+    return min(near, key=lambda c: c.cost_us["64_pairs"])
+
+
+def report_markdown(candidates: Sequence[Candidate], chosen: Candidate) -> str:
+    families = [f for f in candidates[0].tune["families"] if f != "all"]
+
+    def row(label: str, cells: Sequence[str]) -> str:
+        return f"| {label} | " + " | ".join(cells) + " |"
+
+    first = candidates[0].tune
+    lines = [
+        f"Tune split, {first['runs_per_family']} runs per family "
+        f"(seeds {first['seeds'][0]}-{first['seeds'][1]}); "
+        f"chosen: **{chosen.name.value}** (mean IDF1 over the unambiguous families)",
+        "",
+        row("", [c.name.value for c in candidates]),
+        "|---|" + "---:|" * len(candidates),
+        row("mean IDF1 (unambiguous)", [f"{c.idf1_mean:.4f}" for c in candidates]),
+        row(
+            "70/30 pair accuracy (train split)",
+            [f"{c.model.meta['split_70_30']['accuracy']:.4f}" for c in candidates],
+        ),
+        row(
+            "µs per call, 16 / 64 pairs",
+            [f"{c.cost_us['16_pairs']:.0f} / {c.cost_us['64_pairs']:.0f}" for c in candidates],
+        ),
+    ]
+    for f in families:
+        cells = []
+        for c in candidates:
+            s = c.tune["families"][f]
+            acq, reacq = s["acquire"]["accuracy"], s["reacquire"]["accuracy"]
+            cells.append(
+                f"{acq:.3f} / {reacq:.3f} / {s['idf1']:.3f}"
+                if acq is not None and reacq is not None
+                else f"— / — / {s['idf1']:.3f}"
+            )
+        lines.append(row(f"{f} (acquire / re-acquire / IDF1)", cells))
+    return "\n".join(lines) + "\n"
+
+
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(
-        prog="python -m anchoring.matching.train", description=__doc__.splitlines()[0]
+    from anchoring.errors import AnchoringError
+    from anchoring.store.embedded import var_dir
+
+    parser = argparse.ArgumentParser(prog="anchor-eval train", description=__doc__.splitlines()[0])
+    parser.add_argument(
+        "--classifiers",
+        type=lambda s: tuple(ClassifierName(v) for v in s.split(",")),
+        default=CANDIDATES,
+        help="comma-separated candidates (default: nu_svm_hik,hgb)",
     )
     parser.add_argument(
-        "--classifier", default=DEFAULT_CLASSIFIER.value, choices=[c.value for c in ClassifierName]
+        "--families",
+        type=lambda s: tuple(s.split(",")),
+        help="train and tune on these families only (default: every family of each split)",
     )
-    parser.add_argument("--out", type=Path, default=default_model_path())
-    parser.add_argument(
-        "--cache",
-        type=Path,
-        default=default_cache_dir(),
-        help="scenario frame cache (default: var/cache/scenarios)",
-    )
+    parser.add_argument("--train-runs", type=int, default=TRAIN_RUNS, help="seeds per family")
+    parser.add_argument("--tune-runs", type=int, default=TUNE_RUNS, help="seeds per family")
+    parser.add_argument("--out", type=Path, default=var_dir() / "models" / "match_model.npz")
+    parser.add_argument("--install", action="store_true", help="write the shipped model instead")
+    parser.add_argument("--jobs", type=int, default=1)
+    parser.add_argument("--cache", type=Path, help="frame cache (default var/cache/scenarios)")
     parser.add_argument("--no-cache", action="store_true")
-    parser.add_argument("--max-pairs", type=int, default=MAX_PAIRS)
-    args = parser.parse_args(argv)
-    model = train_default(
-        ClassifierName(args.classifier),
-        cache_dir=None if args.no_cache else args.cache,
-        max_pairs=args.max_pairs,
-    )
-    path = model.save(args.out)
-    print(json.dumps({"path": str(path), "bytes": path.stat().st_size, **model.meta}, indent=2))
+    parser.add_argument("--quiet", action="store_true")
+    try:
+        args = parser.parse_args(argv)
+    except ValueError as exc:  # an unknown classifier name
+        parser.error(str(exc))
+    if not 1 <= args.train_runs <= 5_000 or args.tune_runs < 1:
+        parser.error("--train-runs must be 1-5000 (the train split) and --tune-runs >= 1")
+    out = default_model_path() if args.install else args.out
+    work = var_dir() / "models" / "candidates"
+    work.mkdir(parents=True, exist_ok=True)
+    cache = None if args.no_cache else (args.cache or default_cache_dir())
+    try:
+        candidates = compare(
+            args.classifiers, train_runs=args.train_runs, tune_runs=args.tune_runs, work=work,
+            families=args.families, cache=cache, jobs=max(1, args.jobs), progress=not args.quiet,
+        )  # fmt: skip
+    except (KeyError, ValueError) as exc:  # an unknown or test-only family
+        print(f"anchor-eval train: {exc.args[0]}", file=sys.stderr)
+        return 2
+    except AnchoringError as exc:
+        print(f"anchor-eval train: {exc}", file=sys.stderr)
+        return 1
+    chosen = best(candidates)
+    report = {
+        "chosen": chosen.name.value,
+        "rule": "best mean IDF1 over the unambiguous tune families; ties to the cheaper call",
+        "candidates": [
+            {"classifier": c.name.value, "meta": dict(c.model.meta), "tune": c.tune,
+             "idf1_mean": c.idf1_mean, "call_us": c.cost_us}
+            for c in candidates
+        ],
+    }  # fmt: skip
+    model = MatchModel(
+        chosen.model.kind,
+        chosen.model.params,
+        chosen.model.arrays,
+        {**chosen.model.meta, "tune": {"idf1_mean": chosen.idf1_mean, "call_us": chosen.cost_us,
+                                       "families": chosen.tune["families"]}},
+    )  # fmt: skip
+    path = model.save(out)
+    path.with_suffix(".report.json").write_text(json.dumps(report, indent=1))
+    markdown = report_markdown(candidates, chosen)
+    path.with_suffix(".report.md").write_text(markdown)
+    print(markdown)
+    print(f"{path}: {path.stat().st_size} bytes, {chosen.name.value}")
     return 0
 
 

@@ -29,7 +29,7 @@ def test_eval_cli_writes_every_output(tmp_path: Path, capsys: pytest.CaptureFixt
     assert all(0.5 <= r["accuracy"] <= 1.0 and r["test_pairs"] > 0 for r in table.values())
     curves = result["learning_curves"]
     assert {(r["classifier"], r["labels"]) for r in curves} == {
-        (c.value, n) for c in ClassifierName for n in (20, 40)
+        (c.value, n) for c in ClassifierName if c is not ClassifierName.HGB for n in (20, 40)
     }
     assert all(r["repeats"] == 2 and r["accuracy_std"] >= 0 for r in curves)
     sequences = {(r["model"], r["scenario"]): r for r in result["sequences"]}
