@@ -39,14 +39,13 @@ from __future__ import annotations
 import argparse
 import asyncio
 import json
-import math
 import os
 import platform
 import resource
 import sys
 import time
 from collections.abc import Sequence
-from dataclasses import dataclass, replace
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -55,24 +54,25 @@ from scipy.optimize import linear_sum_assignment
 from scipy.spatial import cKDTree
 from tqdm import tqdm
 
-from anchoring.management import Action, AnchorManager, MemorySpace
+from anchoring.management import AnchorManager, MemorySpace
 from anchoring.matching.features import AttributeBlock, unit_histograms
-from anchoring.matching.model import MatchModel, load_default_model
+from anchoring.matching.model import MatchModel, load_default_model, load_model
 from anchoring.matching.similarity import TIME_SCALE_S
-from anchoring.model import COLOR_HIST_BINS, FSUM_SHAPE, Anchor, ColorName, SizeName
-from anchoring.perception.percept import Classification, PerceptAttributes
-from anchoring.sim.grocery import DEFAULT_ANCHORS, generate_anchors
+from anchoring.model import Anchor
+from anchoring.sim.grocery import generate_anchors
+from anchoring.sim.grocery_frames import (
+    PERCEPTS,
+    Frame,
+    NewObjects,
+    cold_frames,
+    run_warm,
+    spread,
+    warm_frames,
+)
 from anchoring.store.embedded import var_dir
 from bench.report import write_section
 
-PERCEPTS = 20
-NEW_PER_FRAME = 5
-SEEN_PER_FRAME = PERCEPTS - NEW_PER_FRAME
-HOUSE_SPACING_M = 10.0
-VIEW_RADIUS_M = 0.5
-TWIN_RADIUS_M = 0.3
 BRUTE_CHUNK = 200_000
-WRONG_TOP = 0.27  # §4.3.2: top-1 73%
 
 
 def rss_mb() -> float:
@@ -84,183 +84,6 @@ def rss_mb() -> float:
 def load() -> str:
     one, five, fifteen = os.getloadavg()
     return f"{one:.2f} {five:.2f} {fifteen:.2f}"
-
-
-# -- the anchor space ------------------------------------------------------------------------
-
-
-def spread(anchors: Sequence[Anchor], seed: int) -> tuple[list[Anchor], int]:
-    """Put ``anchors`` into ``ceil(n / 6830)`` houses on a square grid (module docs).
-
-    Returns the moved anchors and the number of houses.
-    """
-    n = len(anchors)
-    houses = max(1, math.ceil(n / DEFAULT_ANCHORS))
-    if houses == 1:
-        return list(anchors), 1
-    side = math.ceil(math.sqrt(houses))
-    rng = np.random.default_rng(seed)
-    house = rng.permutation(n) % houses
-    offsets = np.stack(
-        [(house % side) * HOUSE_SPACING_M, (house // side) * HOUSE_SPACING_M, np.zeros(n)],
-        axis=1,
-    )
-    out = []
-    for a, off in zip(anchors, offsets.tolist(), strict=True):
-        pos = (
-            round(a.position[0] + off[0], 4),
-            round(a.position[1] + off[1], 4),
-            a.position[2],
-        )
-        history = tuple(replace(o, position=pos) for o in a.history)
-        out.append(a.replace(position=pos, history=history))
-    return out, houses
-
-
-# -- frames ----------------------------------------------------------------------------------
-
-
-@dataclass(frozen=True, slots=True)
-class Frame:
-    t: float
-    percepts: list[PerceptAttributes]
-    colors: list[str]
-    sizes: list[str]
-    sources: list[str | None]  # the anchor a percept re-observes; None for a new object
-    objects: list[int]  # a new object's id (its identity across frames); -1 for anchors
-
-
-@dataclass(frozen=True, slots=True)
-class _Object:
-    """Something the simulated robot sees: an anchor's object, or a new one."""
-
-    position: tuple[float, float, float]
-    extent: tuple[float, float, float]
-    histogram: NDArray[np.float32]
-    fsum: NDArray[np.float32]
-    category: str
-    synset: str
-    color: str
-    size: str
-    source: str | None
-    ident: int
-
-
-def _of_anchor(a: Anchor) -> _Object:
-    assert a.color_histogram is not None
-    assert a.fsum is not None
-    return _Object(
-        a.position, a.extent, a.color_histogram, a.fsum, a.category, a.synset, a.color, a.size,
-        a.symbol, -1,
-    )  # fmt: skip
-
-
-class NewObjects:
-    """Never-seen grocery items (a space generated apart) to put into frames.
-
-    An item is only put where no anchor of its description ``{class, colour, size}`` lies
-    within :data:`TWIN_RADIUS_M`: there nothing could tell it from that anchor (a twin
-    added in view is the scenarios' business, not the benchmark's).
-    """
-
-    def __init__(self, anchors: Sequence[Anchor], seed: int) -> None:
-        self.pool = generate_anchors(2000, seed=seed + 1_000_003)
-        by_desc: dict[tuple[str, str, str], list[tuple[float, float, float]]] = {}
-        for a in anchors:
-            by_desc.setdefault((a.category, a.color, a.size), []).append(a.position)
-        self.trees = {d: cKDTree(np.array(p)) for d, p in by_desc.items()}
-        self.ident = 0
-
-    def make(self, position: tuple[float, float, float], rng: np.random.Generator) -> _Object:
-        for _ in range(50):
-            item = self.pool[int(rng.integers(len(self.pool)))]
-            tree = self.trees.get((item.category, item.color, item.size))
-            if tree is None or not tree.query_ball_point(position, TWIN_RADIUS_M):
-                break
-        self.ident += 1
-        return replace(_of_anchor(item), position=position, source=None, ident=self.ident)
-
-
-def _percept(o: _Object, categories: Sequence[str], rng: np.random.Generator) -> PerceptAttributes:
-    pos = tuple(float(v) for v in np.asarray(o.position) + rng.normal(0, 0.01, 3))
-    hist = np.clip(o.histogram + rng.normal(0, 0.002, COLOR_HIST_BINS), 0, None)
-    fsum = np.clip(o.fsum + rng.normal(0, 0.03, FSUM_SHAPE), 0, 1)
-    wrong = rng.random() < WRONG_TOP
-    cat = categories[int(rng.integers(len(categories)))] if wrong else o.category
-    top = (
-        Classification(cat, f"{cat}.n.01", 0.7),
-        Classification(o.category, o.synset, 0.15),
-    )
-    return PerceptAttributes(
-        pos,  # type: ignore[arg-type]
-        o.extent,
-        (hist / hist.sum()).astype(np.float32),
-        fsum.astype(np.float32),
-        cat,
-        f"{cat}.n.01",
-        0.7,
-        top,
-        ColorName(o.color),
-        SizeName(o.size),
-    )
-
-
-def _frame(objects: Sequence[_Object], t: float, categories: Sequence[str],
-           rng: np.random.Generator) -> Frame:  # fmt: skip
-    return Frame(
-        t,
-        [_percept(o, categories, rng) for o in objects],
-        [o.color for o in objects],
-        [o.size for o in objects],
-        [o.source for o in objects],
-        [o.ident for o in objects],
-    )
-
-
-def cold_frames(
-    anchors: Sequence[Anchor], new: NewObjects, n: int, rng: np.random.Generator, t0: float
-) -> list[Frame]:
-    """Random anchors anywhere, new objects at random places of the space."""
-    categories = sorted({a.category for a in anchors})
-    positions = np.array([a.position for a in anchors])
-    lo, hi = positions.min(axis=0), positions.max(axis=0)
-    frames = []
-    for k in range(n):
-        picks = rng.choice(len(anchors), SEEN_PER_FRAME, replace=False)
-        objects = [_of_anchor(anchors[int(i)]) for i in picks]
-        for _ in range(NEW_PER_FRAME):
-            where = tuple(float(v) for v in rng.uniform(lo, hi))
-            objects.append(new.make(where, rng))  # type: ignore[arg-type]
-        frames.append(_frame(objects, t0 + 0.1 * k, categories, rng))
-    return frames
-
-
-def warm_frames(
-    anchors: Sequence[Anchor],
-    new: NewObjects,
-    tree: cKDTree,
-    rng: np.random.Generator,
-    t0: float,
-    *,
-    visits: int,
-    per_visit: int,
-) -> list[Frame]:
-    """Visits of one place each: the same 15 anchors and 5 new objects for ``per_visit`` frames."""
-    categories = sorted({a.category for a in anchors})
-    frames = []
-    for v in range(visits):
-        centre = np.asarray(anchors[int(rng.integers(len(anchors)))].position)
-        near = tree.query_ball_point(centre, VIEW_RADIUS_M)
-        if len(near) < SEEN_PER_FRAME:
-            _, near = tree.query(centre, k=SEEN_PER_FRAME)
-        picks = rng.choice(np.asarray(near), SEEN_PER_FRAME, replace=False)
-        objects = [_of_anchor(anchors[int(i)]) for i in picks]
-        for _ in range(NEW_PER_FRAME):
-            where = tuple(float(x) for x in centre + rng.uniform(-0.4, 0.4, 3) * (1, 1, 0.25))
-            objects.append(new.make(where, rng))  # type: ignore[arg-type]
-        for f in range(per_visit):
-            frames.append(_frame(objects, t0 + 0.1 * (v * per_visit + f), categories, rng))
-    return frames
 
 
 # -- the baseline ----------------------------------------------------------------------------
@@ -380,50 +203,14 @@ def run_cold(manager: AnchorManager, frames: Sequence[Frame]) -> dict[str, Any]:
     return {"wall": wall, "cpu": cpu, "pairs": pairs, "accuracy": accuracy(frames, results)}
 
 
-async def run_warm(manager: AnchorManager, frames: Sequence[Frame]) -> dict[str, Any]:
-    wall, cpu, frame_wall, pairs = [], [], [], []
-    seen_right = seen_total = first_right = first_total = later_right = later_total = 0
-    identity: dict[int, str | None] = {}
-    for f in frames:
-        t = time.perf_counter()
-        report = await manager.process(f.percepts, f.t)
-        frame_wall.append(time.perf_counter() - t)
-        stats = manager.matcher.last_stats
-        wall.append(stats.seconds)
-        cpu.append(stats.cpu_seconds)
-        pairs.append(stats.pairs)
-        for o, src, ident in zip(report.outcomes, f.sources, f.objects, strict=True):
-            if src is not None:  # a re-observation: its anchor
-                seen_total += 1
-                seen_right += o.action is Action.REACQUIRED and o.symbol == src
-            elif ident not in identity:  # a new object's first sighting: a new anchor
-                ok = o.action is Action.ACQUIRED
-                identity[ident] = o.symbol if ok else None
-                first_total += 1
-                first_right += ok
-            else:  # and afterwards that anchor
-                later_total += 1
-                later_right += identity[ident] is not None and o.symbol == identity[ident]
-    right = seen_right + first_right + later_right
-    total = seen_total + first_total + later_total
-    return {
-        "wall": wall,
-        "cpu": cpu,
-        "frame_wall": frame_wall,
-        "pairs": pairs,
-        "accuracy": right / max(total, 1),
-        "reobserved_accuracy": seen_right / max(seen_total, 1),
-        "new_acquired": first_right / max(first_total, 1),
-        "new_followed": later_right / max(later_total, 1),
-    }
-
-
 def _median_of_p50(repeats: Sequence[Sequence[float]]) -> float:
     return float(np.median([_ms(r) for r in repeats]))
 
 
-def measure(n: int, args: argparse.Namespace, model: MatchModel, seed: int) -> dict[str, Any]:
-    load_before = load()
+def measure(
+    n: int, args: argparse.Namespace, models: dict[str, MatchModel], seed: int
+) -> list[dict[str, Any]]:
+    """One row per model, on the same anchors and the same frames."""
     base = rss_mb()
     start = time.perf_counter()
     with tqdm(total=n, desc=f"generating {n:,} anchors", unit="anchor", leave=False) as bar:
@@ -433,6 +220,24 @@ def measure(n: int, args: argparse.Namespace, model: MatchModel, seed: int) -> d
         anchors, houses = spread(anchors, seed)
     gen_s = time.perf_counter() - start
     after_gen = rss_mb()
+    rows = []
+    for name, model in models.items():
+        row = _measure_model(anchors, args, model, seed, base=base, after_gen=after_gen)
+        rows.append({"model": name, "houses": houses, "generate_s": gen_s, **row})
+    return rows
+
+
+def _measure_model(
+    anchors: Sequence[Anchor],
+    args: argparse.Namespace,
+    model: MatchModel,
+    seed: int,
+    *,
+    base: float,
+    after_gen: float,
+) -> dict[str, Any]:
+    n = len(anchors)
+    load_before = load()
     space = MemorySpace()
     start = time.perf_counter()
     space.load(anchors)
@@ -446,8 +251,6 @@ def measure(n: int, args: argparse.Namespace, model: MatchModel, seed: int) -> d
     new = NewObjects(anchors, seed)
     row: dict[str, Any] = {
         "anchors": n,
-        "houses": houses,
-        "generate_s": gen_s,
         "put_many_s": put_s,
         "match_index_build_s": rebuild_s,
         "rss_anchors_mb": after_gen - base,
@@ -526,17 +329,27 @@ def measure(n: int, args: argparse.Namespace, model: MatchModel, seed: int) -> d
     return row
 
 
+def load_models(spec: str) -> dict[str, MatchModel]:
+    """``shipped`` and/or model files, comma-separated, by name (the file's classifier)."""
+    out: dict[str, MatchModel] = {}
+    for item in spec.split(","):
+        model = load_default_model() if item == "shipped" else load_model(item)
+        label = model.name + (" (shipped)" if item == "shipped" else f" ({Path(item).name})")
+        out[label] = model
+    return out
+
+
 def run(sizes: Sequence[int], args: argparse.Namespace) -> dict[str, Any]:
-    model = load_default_model()
+    models = load_models(args.models)
     rows = []
     for n in sizes:
-        row = measure(n, args, model, args.seed)
-        rows.append(row)
-        print(json.dumps(row), file=sys.stderr)
+        for row in measure(n, args, models, args.seed):
+            rows.append(row)
+            print(json.dumps(row), file=sys.stderr)
     return {
         "machine": f"{platform.machine()}, {platform.python_implementation()} "
         f"{platform.python_version()}, numpy {np.__version__}",
-        "model": model.name,
+        "model": ", ".join(models),
         "percepts_per_frame": PERCEPTS,
         "layout": "one kitchen (dense)" if args.dense else "houses of the grocery layout",
         "rows": rows,
@@ -554,9 +367,9 @@ def markdown(result: dict[str, Any], command: str) -> str:
         "",
         "**Time per frame** (ms; ratio = brute force p50 / indexed p50)",
         "",
-        "| anchors | houses | warm p50 | warm p95 | warm CPU p50 | frame p50 | cold p50 "
+        "| anchors | model | houses | warm p50 | warm p95 | warm CPU p50 | frame p50 | cold p50 "
         "| cold p95 | cold CPU p50 | brute force p50 | ratio cold | ratio warm |",
-        "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|",
+        "|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|",
     ]  # fmt: skip
     for r in rows:
         brute = (
@@ -565,7 +378,7 @@ def markdown(result: dict[str, Any], command: str) -> str:
             else "— | — | —"
         )
         lines.append(
-            f"| {r['anchors']:,} | {r['houses']} | **{r['warm_ms_p50']:.2f}** | "
+            f"| {r['anchors']:,} | {r['model']} | {r['houses']} | **{r['warm_ms_p50']:.2f}** | "
             f"{r['warm_ms_p95']:.2f} | {r['warm_cpu_ms_p50']:.2f} | {r['warm_frame_ms_p50']:.2f} | "
             f"{r['cold_ms_p50']:.2f} | {r['cold_ms_p95']:.2f} | {r['cold_cpu_ms_p50']:.2f} | "
             f"{brute} |"
@@ -575,14 +388,15 @@ def markdown(result: dict[str, Any], command: str) -> str:
         "**Pairs and accuracy** (warm: re-observations re-acquire their anchor; new objects "
         "are acquired at their first sighting, then followed by that anchor)",
         "",
-        "| anchors | warm pairs | re-observed | new acquired | new followed | warm all "
+        "| anchors | model | warm pairs | re-observed | new acquired | new followed | warm all "
         "| cold pairs | cold acc. | brute force acc. |",
-        "|---:|---:|---:|---:|---:|---:|---:|---:|---:|",
+        "|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|",
     ]  # fmt: skip
     for r in rows:
         brute = f"{r['brute_accuracy']:.3f}" if "brute_accuracy" in r else "—"
         lines.append(
-            f"| {r['anchors']:,} | {r['warm_pairs']:.0f} | {r['warm_reobserved_accuracy']:.3f} | "
+            f"| {r['anchors']:,} | {r['model']} | {r['warm_pairs']:.0f} | "
+            f"{r['warm_reobserved_accuracy']:.3f} | "
             f"{r['warm_new_acquired']:.3f} | {r['warm_new_followed']:.3f} | "
             f"{r['warm_accuracy']:.3f} | {r['cold_pairs']:.0f} | {r['cold_accuracy']:.3f} | "
             f"{brute} |"
@@ -591,15 +405,16 @@ def markdown(result: dict[str, Any], command: str) -> str:
         "",
         "**Memory and build** (resident-set growth, MB; build seconds)",
         "",
-        "| anchors | anchor objects | store index | match index | match index arrays | rows cached "
-        "| brute force arrays | generate + spread s | store index s | match index s "
+        "| anchors | model | anchor objects | store index | match index | match index arrays "
+        "| rows cached | brute force arrays | generate + spread s | store index s | match index s "
         "| load (1, 5, 15 min) before → after |",
-        "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|",
+        "|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|",
     ]  # fmt: skip
     for r in rows:
         brute = f"{r['brute_arrays_mb']:,.0f}" if "brute_arrays_mb" in r else "—"
         lines.append(
-            f"| {r['anchors']:,} | {r['rss_anchors_mb']:,.0f} | {r['rss_anchor_index_mb']:,.0f} | "
+            f"| {r['anchors']:,} | {r['model']} | {r['rss_anchors_mb']:,.0f} | "
+            f"{r['rss_anchor_index_mb']:,.0f} | "
             f"{r['rss_match_index_mb']:,.0f} | {r['match_index_arrays_mb']:,.0f} | "
             f"{r['cached_rows']:,} | {brute} | {r['generate_s']:.1f} | {r['put_many_s']:.1f} | "
             f"{r['match_index_build_s']:.1f} | {r['load_before']} → {r['load_after']} |"
@@ -621,7 +436,15 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--brute-frames", type=int, default=10,
                         help="brute-force frames from 100k anchors on")  # fmt: skip
     parser.add_argument("--dense", action="store_true", help="every anchor in one kitchen")
-    parser.add_argument("--seed", type=int, default=0)
+    # the grocery generator's seeds split like the scenarios': 5,000 is the model's scale
+    # check (anchor-eval train), reports come from 10,000 on
+    parser.add_argument("--seed", type=int, default=10_000)
+    parser.add_argument(
+        "--models",
+        default="shipped",
+        help="'shipped' and/or match model files, comma-separated: each measured on the same "
+        "anchors and frames in this run",
+    )
     parser.add_argument("--quick", action="store_true",
                         help="1k and 10k anchors, 1 repeat, 5 visits, 10 cold frames")  # fmt: skip
     parser.add_argument("--no-write", action="store_true", help="leave docs/benchmarks.md alone")

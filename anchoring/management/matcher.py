@@ -84,9 +84,9 @@ class MatchConfig:
     # alone cannot"): a percept the model matched to nothing takes a candidate anchor last
     # seen between ``stale_s`` and ``appearance_window_s`` ago (it left the view lately, it
     # is not an anchor unseen for days) and at most ``appearance_radius_m`` away, when
-    # their class, colour, size and f-sum similarities are all at least ``appearance_min``
-    # and beat every other candidate's by ``appearance_margin`` (a look-alike makes it
-    # ambiguous: acquire). 0 turns it off. Tuned on seeds 5,000-5,009 (docs/matching.md).
+    # their colour, size and f-sum similarities are all at least ``appearance_min`` and
+    # beat every other candidate's by ``appearance_margin`` (a look-alike makes it
+    # ambiguous: acquire). 0 turns it off. Tuned on the tune split (docs/matching.md).
     appearance_min: float = 0.5
     appearance_margin: float = 0.15
     appearance_radius_m: float = 2.0
@@ -362,7 +362,12 @@ class FrameMatcher:
         return [chosen.get(i) or Assignment(i, None) for i in range(n)]
 
 
-_APPEARANCE: Final = (0, 1, 3, 5)  # class, colour, size, f-sum columns of FEATURES
+# Colour, size and f-sum columns of FEATURES: what the sensor measures. Not the class: an
+# anchor named after a wrong first CNN guess shares little of a percept's top-k (class
+# similarity 0.05 for a bottle seen as a soap dispenser), and with it in the minimum a
+# swapped object came back to its own anchor 91.8% of the time, without it 97.7% (tune
+# split, docs/matching.md).
+_APPEARANCE: Final = (1, 3, 5)
 
 
 def _by_appearance(

@@ -13,8 +13,8 @@ svm_rbf            standardised features, C-SVM with an RBF kernel
 mlp                standardised features, MLP with one hidden layer of 12 ReLU units
 knn                standardised features, k-NN with k = 3
 naive_bayes        Gaussian naive Bayes
-hgb                gradient-boosted trees (``HistGradientBoostingClassifier``, 200 rounds of
-                   trees of at most 15 leaves), sigmoid-calibrated on 3-fold
+hgb                gradient-boosted trees (``HistGradientBoostingClassifier``, 60 rounds of
+                   trees of depth 3), sigmoid-calibrated on 3-fold
                    cross-validated scores (``CalibratedClassifierCV``, one final model)
 self_training      self-training around the ν-SVM (HIK), margins made probabilities by a
                    logistic fit (Platt); unlabelled samples are labelled -1
@@ -106,8 +106,10 @@ def make_classifier(name: ClassifierName | str, *, random_state: int = 0) -> Any
         from sklearn.calibration import CalibratedClassifierCV
         from sklearn.ensemble import HistGradientBoostingClassifier
 
+        # 60 rounds of depth-3 trees: as accurate on the tune pairs as 200 rounds of 15-leaf
+        # trees, at the ν-SVM's cost per call (docs/matching.md)
         trees = HistGradientBoostingClassifier(
-            max_iter=200, max_leaf_nodes=15, learning_rate=0.1, l2_regularization=1.0,
+            max_iter=60, max_depth=3, max_leaf_nodes=8, learning_rate=0.1, l2_regularization=1.0,
             early_stopping=False, random_state=random_state,
         )  # fmt: skip
         return CalibratedClassifierCV(trees, method="sigmoid", cv=3, ensemble=False)

@@ -3,7 +3,7 @@ its training report.
 
 ::
 
-    anchor-eval train [--classifiers nu_svm_hik,hgb] [--train-runs 24] [--tune-runs 20]
+    anchor-eval train [--classifiers nu_svm_hik,hgb,mlp] [--train-runs 24] [--tune-runs 20]
                       [--families a,b] [--out FILE] [--install] [--jobs J]
                       [--cache DIR | --no-cache] [--quiet]
 
@@ -15,8 +15,13 @@ its training report.
    (:data:`SAMPLED`) are fitted on at most ``MAX_PAIRS`` pairs: the informative ones
    (:func:`informative`, up to half) and a random sample of the rest; the others on all.
 3. **Choose** on the tune split: each candidate anchors every tune family
-   (``anchor-eval families --split tune``) and the one with the best mean IDF1 over the
-   unambiguous families wins (ties: the cheaper per call). Its frame cost is measured too.
+   (``anchor-eval families --split tune``), and a scale check anchors grocery-scale frames
+   (:mod:`anchoring.sim.grocery_frames`: 10,000 anchors last seen an hour ago, 15
+   re-observed and 5 new objects a frame, generator seed 5,000). Of the candidates that
+   re-observe and acquire at least :data:`SCALE_MIN` there, the best mean IDF1 over the
+   unambiguous families wins (ties: the cheaper per call). The scenario families alone do
+   not hold hour-old anchors among thousands of look-alikes: gradient-boosted trees won
+   them and then re-acquired new objects as old look-alikes at scale.
 4. **Write** the winner to ``--out`` (default ``var/models/match_model.npz``; ``--install``:
    the shipped ``anchoring/matching/data/default_match_model.npz``), its header's ``meta``
    holding the report (data, split, hyperparameters, metrics), and the whole comparison
@@ -54,7 +59,7 @@ from anchoring.matching.metrics import pair_scores
 from anchoring.matching.model import MatchModel, default_model_path, export_model
 
 DEFAULT_CLASSIFIER = ClassifierName.NU_SVM_HIK
-CANDIDATES: Final = (ClassifierName.NU_SVM_HIK, ClassifierName.HGB)
+CANDIDATES: Final = (ClassifierName.NU_SVM_HIK, ClassifierName.HGB, ClassifierName.MLP)
 MAX_PAIRS = 6000
 TRAIN_RUNS: Final = 24
 TUNE_RUNS: Final = 20
@@ -64,6 +69,9 @@ SAMPLED: Final = frozenset(
      ClassifierName.SELF_TRAINING, ClassifierName.LABEL_SPREADING}
 )  # fmt: skip
 STALE_TIME_SIM: Final = 0.5  # Eq 4.5 below 0.5: the anchor was unseen for seconds
+SCALE_ANCHORS: Final = 10_000
+SCALE_SEED: Final = 5_000  # the grocery generator's tune seed (bench.matching reports 10,000)
+SCALE_MIN: Final = 0.95
 
 
 def informative(pairs: PairSet) -> NDArray[np.bool_]:
@@ -160,6 +168,47 @@ def call_cost_us(model: MatchModel, pairs: int, *, repeats: int = 300) -> float:
     return float(np.median(times) * 1e6)
 
 
+def scale_check(
+    model: MatchModel,
+    *,
+    anchors: int = SCALE_ANCHORS,
+    seed: int = SCALE_SEED,
+    visits: int = 10,
+    per_visit: int = 10,
+) -> dict[str, float]:
+    """Re-observation and new-object accuracy on grocery-scale warm frames (module docs)."""
+    import asyncio
+
+    from scipy.spatial import cKDTree
+
+    from anchoring.management import AnchorManager, MemorySpace
+    from anchoring.sim.grocery import generate_anchors
+    from anchoring.sim.grocery_frames import NewObjects, run_warm, spread, warm_frames
+
+    space_anchors, _ = spread(generate_anchors(anchors, seed=seed), seed)
+    space = MemorySpace()
+    space.load(space_anchors)
+    manager = AnchorManager(space, model)
+    try:
+        t0 = max(a.last_seen for a in space_anchors) + 3600.0
+        tree = cKDTree(np.array([a.position for a in space_anchors]))
+        frames = warm_frames(
+            space_anchors, NewObjects(space_anchors, seed), tree, np.random.default_rng(seed),
+            t0, visits=visits, per_visit=per_visit,
+        )  # fmt: skip
+        result = asyncio.run(run_warm(manager, frames))
+    finally:
+        manager.close()
+    return {
+        "anchors": anchors,
+        "seed": seed,
+        "frames": len(frames),
+        "reobserved": float(result["reobserved_accuracy"]),
+        "new_acquired": float(result["new_acquired"]),
+        "new_followed": float(result["new_followed"]),
+    }
+
+
 @dataclass(frozen=True, slots=True)
 class Candidate:
     """One trained classifier and how it did on the tune split."""
@@ -169,6 +218,11 @@ class Candidate:
     tune: dict[str, Any]  # anchor-eval families' summary
     idf1_mean: float  # over the unambiguous tune families
     cost_us: dict[str, float]
+    scale: dict[str, float]
+
+    @property
+    def holds_at_scale(self) -> bool:
+        return min(self.scale["reobserved"], self.scale["new_acquired"]) >= SCALE_MIN
 
 
 def _tune(
@@ -228,14 +282,16 @@ def compare(
             jobs=jobs, progress=progress,
         )  # fmt: skip
         cost = {f"{n}_pairs": call_cost_us(model, n) for n in (16, 64)}
-        out.append(Candidate(name, model, tune, idf1, cost))
+        out.append(Candidate(name, model, tune, idf1, cost, scale_check(model)))
     return out
 
 
 def best(candidates: Sequence[Candidate]) -> Candidate:
-    """The best mean tune IDF1; a tie within 0.001 goes to the cheaper call."""
-    top = max(c.idf1_mean for c in candidates)
-    near = [c for c in candidates if c.idf1_mean >= top - 1e-3]
+    """Of the candidates that hold at scale (all of them if none does), the best mean tune
+    IDF1; a tie within 0.001 goes to the cheaper call."""
+    pool = [c for c in candidates if c.holds_at_scale] or list(candidates)
+    top = max(c.idf1_mean for c in pool)
+    near = [c for c in pool if c.idf1_mean >= top - 1e-3]
     return min(near, key=lambda c: c.cost_us["64_pairs"])
 
 
@@ -249,7 +305,8 @@ def report_markdown(candidates: Sequence[Candidate], chosen: Candidate) -> str:
     lines = [
         f"Tune split, {first['runs_per_family']} runs per family "
         f"(seeds {first['seeds'][0]}-{first['seeds'][1]}); "
-        f"chosen: **{chosen.name.value}** (mean IDF1 over the unambiguous families)",
+        f"chosen: **{chosen.name.value}** (of those that hold at scale, the best mean IDF1 "
+        "over the unambiguous families)",
         "",
         row("", [c.name.value for c in candidates]),
         "|---|" + "---:|" * len(candidates),
@@ -257,6 +314,10 @@ def report_markdown(candidates: Sequence[Candidate], chosen: Candidate) -> str:
         row(
             "70/30 pair accuracy (train split)",
             [f"{c.model.meta['split_70_30']['accuracy']:.4f}" for c in candidates],
+        ),
+        row(
+            f"scale check ({SCALE_ANCHORS:,} anchors): re-observed / new acquired",
+            [f"{c.scale['reobserved']:.3f} / {c.scale['new_acquired']:.3f}" for c in candidates],
         ),
         row(
             "µs per call, 16 / 64 pairs",
@@ -286,7 +347,7 @@ def main(argv: list[str] | None = None) -> int:
         "--classifiers",
         type=lambda s: tuple(ClassifierName(v) for v in s.split(",")),
         default=CANDIDATES,
-        help="comma-separated candidates (default: nu_svm_hik,hgb)",
+        help="comma-separated candidates (default: nu_svm_hik,hgb,mlp)",
     )
     parser.add_argument(
         "--families",
@@ -325,10 +386,11 @@ def main(argv: list[str] | None = None) -> int:
     chosen = best(candidates)
     report = {
         "chosen": chosen.name.value,
-        "rule": "best mean IDF1 over the unambiguous tune families; ties to the cheaper call",
+        "rule": f"of the candidates re-observing and acquiring >= {SCALE_MIN} in the scale "
+        "check, the best mean IDF1 over the unambiguous tune families; ties to the cheaper call",
         "candidates": [
             {"classifier": c.name.value, "meta": dict(c.model.meta), "tune": c.tune,
-             "idf1_mean": c.idf1_mean, "call_us": c.cost_us}
+             "idf1_mean": c.idf1_mean, "call_us": c.cost_us, "scale_check": c.scale}
             for c in candidates
         ],
     }  # fmt: skip
@@ -337,6 +399,7 @@ def main(argv: list[str] | None = None) -> int:
         chosen.model.params,
         chosen.model.arrays,
         {**chosen.model.meta, "tune": {"idf1_mean": chosen.idf1_mean, "call_us": chosen.cost_us,
+                                       "scale_check": chosen.scale,
                                        "families": chosen.tune["families"]}},
     )  # fmt: skip
     path = model.save(out)

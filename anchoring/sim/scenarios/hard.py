@@ -15,6 +15,9 @@ class_flicker        the CNN's top class flickers between related classes (cup /
                      comes back, another slides.
 clutter              20-24 small objects crowded within 0.5 m²; one leaves and comes back, one
                      slides into a gap.
+revisit              the robot sees a table for 3 s and comes back 30-120 minutes later: most
+                     objects stand where they stood (some nudged a few cm), one is gone, and
+                     1-2 new ones stand there, one of them often a twin of an object present.
 ===================  ==========================================================================
 
 ``long_absence`` and ``clutter`` belong to the test split only
@@ -241,10 +244,55 @@ def clutter(seed: int) -> Scenario:
     )  # fmt: skip
 
 
+def revisit(seed: int) -> Scenario:
+    """The robot comes back to a table after half an hour or more (anchors hours old)."""
+    rng = np.random.default_rng([seed, 15])
+    table = Table()
+    placer = _Placer(rng, table)
+    n = int(rng.integers(4, 7))
+    tracks = _background(rng, placer, table=table, first_id=1, n=n)
+    away = float(rng.uniform(1800.0, 7200.0))
+    first, second = np.arange(0.0, 3.0, 1.0 / FPS), away + np.arange(0.0, 4.0, 1.0 / FPS)
+    times = tuple(float(t) for t in np.concatenate([first, second]))
+    gap = 0.5 * (times[len(first) - 1] + away)  # the changes happen while the robot is away
+    events = [f"robot away {away / 60:.0f} min"]
+    gone = int(rng.integers(n))
+    tracks[gone] = replace(tracks[gone], disappear=gap)
+    events.append(f"#{gone + 1} taken away")
+    for i, tr in enumerate(tracks):
+        if i != gone and rng.random() < 0.3:
+            o = tr.obj
+            to = (o.position[0] + float(rng.uniform(-0.04, 0.04)),
+                  o.position[1] + float(rng.uniform(-0.03, 0.03)), o.position[2])  # fmt: skip
+            keys = (Keyframe(0.0, o.position, o.yaw), Keyframe(gap, o.position, o.yaw),
+                    Keyframe(gap + 1.0, to, o.yaw))  # fmt: skip
+            tracks[i] = Track(o, keys)
+            events.append(f"#{i + 1} nudged")
+    for k in range(int(rng.integers(1, 3))):
+        oid = n + 1 + k
+        present = [tr.obj for i, tr in enumerate(tracks[:n]) if i != gone]
+        if k == 0 and present and rng.random() < 0.6:
+            src = present[int(rng.integers(len(present)))]
+            xy = placer.place(src.category, away_from=src.position[:2], min_distance=0.15)
+            newcomer = replace(src, object_id=oid, position=_on_table(table, src, xy))
+            events.append(f"#{oid} a twin of #{src.object_id} appears")
+        else:
+            cat = TABLE_CATEGORIES[int(rng.integers(len(TABLE_CATEGORIES)))]
+            newcomer = _obj(oid, cat, table, placer.place(cat), rng)
+            events.append(f"#{oid} ({cat}) appears")
+        tracks.append(Track(newcomer, appear=gap))
+    sequence = GappedSequence(
+        tuple(tracks), duration=times[-1], fps=FPS, table=table, camera=default_camera(),
+        frame_times=times,
+    )  # fmt: skip
+    return Scenario("revisit", seed, sequence, tuple(events))
+
+
 HARD_BUILDERS: Final = {
     "replaced_lookalike": replaced_lookalike,
     "moved_lookalike": moved_lookalike,
     "long_absence": long_absence,
     "class_flicker": class_flicker,
     "clutter": clutter,
+    "revisit": revisit,
 }

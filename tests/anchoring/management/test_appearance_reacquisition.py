@@ -14,9 +14,11 @@ def _time(dt_s: float) -> float:
     return 2.0 / (1.0 + math.exp(min(dt_s, 700.0)))  # Eq 4.5 with τ = 1 s
 
 
-def _row(look: float = 0.9, *, dt_s: float = 3.0, d_m: float = 0.5) -> list[float]:
+def _row(
+    look: float = 0.9, *, dt_s: float = 3.0, d_m: float = 0.5, cls: float | None = None
+) -> list[float]:
     # columns: class, colour, position, size, time, f-sum
-    return [look, look, math.exp(-d_m), look, _time(dt_s), look]
+    return [look if cls is None else cls, look, math.exp(-d_m), look, _time(dt_s), look]
 
 
 def _rescue(rows: list[list[float]], matched: bool = False) -> list[tuple[int, int]]:
@@ -38,6 +40,10 @@ def _rescue(rows: list[list[float]], matched: bool = False) -> list[tuple[int, i
         pytest.param([_row(dt_s=86_400.0)], [], id="unseen for a day: not just moved"),
         pytest.param([_row(d_m=3.0)], [], id="3 m away: too far"),
         pytest.param([_row(0.45)], [], id="does not look alike enough"),
+        pytest.param([_row(cls=0.05)], [(0, 0)], id="named after a wrong CNN guess: taken"),
+        pytest.param(
+            [_row(cls=0.05), _row(0.9, cls=0.95)], [], id="the class does not break a tie"
+        ),
     ],
 )
 def test_which_anchor_a_percept_takes_by_appearance(

@@ -124,8 +124,10 @@ async def test_the_prefilter_relaxes_step_by_step(percept: P, change: dict, leve
     manager = AnchorManager(MemorySpace(), config=config)
     t0 = 1_700_000_000.0
     (mug,) = (await manager.process([percept("coffee_mug", (0.0, 0.0, 0.8))], t0)).outcomes
-    await manager.process([percept("apple", (0.9, 0.9, 0.8), color="green")], t0 + 1)
-    report = await manager.process([percept("coffee_mug", (0.01, 0.0, 0.8), **change)], t0 + 5)
+    await manager.process([percept("apple", (0.9, 0.9, 0.8), color="green")], t0 + 0.2)
+    # seen again in the next frames (later, another colour at its place is another object:
+    # the replaced scenario family)
+    report = await manager.process([percept("coffee_mug", (0.01, 0.0, 0.8), **change)], t0 + 0.4)
     (out,) = report.outcomes
     assert out.action is Action.REACQUIRED
     assert out.symbol == mug.symbol

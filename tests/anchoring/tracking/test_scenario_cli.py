@@ -24,7 +24,7 @@ def _run(capsys: pytest.CaptureFixture[str], *args: str) -> dict[str, object]:
     return doc
 
 
-def test_the_apple_keeps_its_anchor_only_with_the_tracker(
+def test_only_the_tracker_follows_the_hidden_apple(
     capsys: pytest.CaptureFixture[str], cache: Path, tmp_path: Path
 ) -> None:
     plot = tmp_path / "apple.png"
@@ -37,8 +37,12 @@ def test_the_apple_keeps_its_anchor_only_with_the_tracker(
     with_tracker, without = per_run["tracker"][0], per_run["no_tracker"][0]
     assert with_tracker["checks"]["kept"] is True
     assert with_tracker["checks"]["state_before_seen"] == "tracked"
-    assert without["checks"]["new_anchor"] is True  # the seed's apple-2
-    assert without["checks"]["final_anchor"] != without["checks"]["apple_anchor"]
+    assert with_tracker["checks"]["error_before_seen_m"] < 0.1
+    # Without it the anchor stays where the apple was last seen, tens of cm from the hand
+    # (the seed's model then also gave the apple a new anchor, apple-2; the retrained one
+    # re-acquires it by appearance: docs/tracking.md).
+    assert without["checks"]["state_before_seen"] == "observed"
+    assert without["checks"]["error_before_seen_m"] > 0.2
     assert with_tracker["frames"] == without["frames"] > 50
     summary = doc["summary"]
     assert isinstance(summary, dict)

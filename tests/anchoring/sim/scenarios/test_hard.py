@@ -92,3 +92,18 @@ def test_clutter_crowds_twenty_small_objects_that_perception_separates() -> None
     first = frames[0]
     found = {label for label in first.labels if label}
     assert len(found) >= 0.8 * len(first.visible)
+
+
+@pytest.mark.parametrize("seed", [5_001, 10_004])
+def test_revisit_comes_back_after_half_an_hour_or_more_to_a_changed_table(seed: int) -> None:
+    sc = build("revisit", seed)
+    times = sc.sequence.times()
+    gaps = np.diff(times)
+    assert gaps.max() >= 1800.0  # one jump: the robot was away
+    assert int((gaps > 1.0).sum()) == 1
+    before, after = times[times < times[0] + 10], times[times > times[-1] - 10]
+    seen_before = {o.object_id for o in sc.sequence.scene_at(float(before[-1])).objects}
+    seen_after = {o.object_id for o in sc.sequence.scene_at(float(after[0])).objects}
+    assert len(seen_before - seen_after) == 1  # one taken away
+    assert 1 <= len(seen_after - seen_before) <= 2  # one or two new
+    assert len(seen_before & seen_after) >= 3
