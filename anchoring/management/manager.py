@@ -75,6 +75,7 @@ class PerceptOutcome:
     action: Action
     score: float = 0.0
     level: int = -1
+    alternatives: tuple[str, ...] = ()  # other anchors it may just as well be (ambiguous)
 
 
 @dataclass(frozen=True, slots=True, eq=False)
@@ -212,6 +213,7 @@ class AnchorManager:
         batch = WriteBatch(partition=partition, frame=t if partition else None)
         outcomes: list[PerceptOutcome | None] = [None] * len(percepts)
         new: list[int] = []
+        maybe = {a.percept: a.alternatives for a in assignments if a.alternatives}
         for a in assignments:
             old = anchors.get(a.symbol) if a.symbol is not None else None
             if old is None:
@@ -224,7 +226,7 @@ class AnchorManager:
             # commits: the re-acquisition is then re-applied on its new state.
             batch.update(anchor, rebase=redo)
             outcomes[a.percept] = PerceptOutcome(
-                a.percept, anchor.symbol, Action.REACQUIRED, a.score, a.level
+                a.percept, anchor.symbol, Action.REACQUIRED, a.score, a.level, a.alternatives
             )
         acquired: set[str] = set()
         if new:
@@ -240,7 +242,9 @@ class AnchorManager:
                     observed[symbol] = anchor
                     acquired.add(symbol)
                     batch.create(anchor)
-                    outcomes[i] = PerceptOutcome(i, symbol, Action.ACQUIRED)
+                    outcomes[i] = PerceptOutcome(
+                        i, symbol, Action.ACQUIRED, alternatives=maybe.get(i, ())
+                    )
         tracked, lost = self._track(t, observed, acquired, batch)
         match_s = time.perf_counter() - start
         changes = await self.space.apply(batch)

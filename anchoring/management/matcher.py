@@ -24,7 +24,7 @@ from __future__ import annotations
 import math
 import time
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Final
 
 import numpy as np
@@ -103,12 +103,15 @@ class Assignment:
         symbol: the anchor it re-acquires, ``None`` to acquire a new one.
         score: the model's decision value for the pair (0 for an acquisition).
         level: the pre-filter level the anchor was found at (-1 for an acquisition).
+        alternatives: other anchors the percept may just as well be (:func:`_alternatives`):
+            empty when the decision is not ambiguous.
     """
 
     percept: int
     symbol: str | None
     score: float = 0.0
     level: int = -1
+    alternatives: tuple[str, ...] = ()
 
 
 @dataclass(slots=True)
@@ -265,6 +268,7 @@ class FrameMatcher:
         acc_score: list[NDArray[np.float64]] = []
         acc_level: list[NDArray[np.int64]] = []
         rejected: list[tuple[NDArray[np.intp], NDArray[np.int32], NDArray[np.float64]]] = []
+        scored: list[tuple[NDArray[np.intp], NDArray[np.int32], NDArray[np.float64]]] = []
         taken = self._taken(n)
         try:
             for stage in self._stages():
@@ -294,6 +298,7 @@ class FrameMatcher:
                     scratch=self._scratch,
                 )
                 scores = np.asarray(self.model.decision_function(X), dtype=np.float64)
+                scored.append((p, slots, X))
                 stats.pairs += len(p)
                 ok = scores > cfg.threshold
                 if ok.any():
@@ -317,9 +322,28 @@ class FrameMatcher:
                 acc_level.append(np.full(len(rp), len(cfg.levels), dtype=np.int64))
                 stats.rescued = len(rp)
         out = self._assign(n, stats, p=acc_p, slots=acc_s, scores=acc_score, levels=acc_level)
+        if scored and cfg.appearance_min > 0:
+            out = self._with_alternatives(out, scored)
         stats.seconds = time.perf_counter() - start
         stats.cpu_seconds = time.thread_time() - cpu
         return out
+
+    def _with_alternatives(
+        self,
+        out: list[Assignment],
+        scored: list[tuple[NDArray[np.intp], NDArray[np.int32], NDArray[np.float64]]],
+    ) -> list[Assignment]:
+        chosen = {a.percept: a.symbol for a in out if a.symbol is not None}
+        slot_of = {i: self.index.slot(sym) for i, sym in chosen.items()}
+        found = _alternatives(len(out), scored, slot_of, self.config)
+        if not found:
+            return out
+        return [
+            replace(a, alternatives=tuple(self.index.symbols(found[a.percept])))
+            if a.percept in found
+            else a
+            for a in out
+        ]
 
     def _assign(
         self,
@@ -368,6 +392,7 @@ class FrameMatcher:
 # swapped object came back to its own anchor 91.8% of the time, without it 97.7% (tune
 # split, docs/matching.md).
 _APPEARANCE: Final = (1, 3, 5)
+_TIME: Final = 4  # the time column of FEATURES (Eq 4.5)
 
 
 def _by_appearance(
@@ -409,6 +434,51 @@ def _by_appearance(
     if not out_p:
         return None
     return np.asarray(out_p, dtype=np.intp), np.asarray(out_s, dtype=np.int32)
+
+
+def _alternatives(
+    n: int,
+    scored: list[tuple[NDArray[np.intp], NDArray[np.int32], NDArray[np.float64]]],
+    chosen: Mapping[int, int],
+    cfg: MatchConfig,
+) -> dict[int, list[int]]:
+    """The anchors (slots) each percept may just as well be, where continuity is broken.
+
+    Position and time settle a percept that re-acquires an anchor seen a frame ago. They
+    settle nothing when the anchor was unseen for ``stale_s`` or more, or when the percept
+    is new: then any other candidate that looks as alike as the best one (colour, size and
+    f-sum all at least ``appearance_min``, within ``appearance_margin`` of the best) is an
+    alternative. For an acquisition, only anchors that left the view and that no other
+    percept of the frame re-acquires count (a twin put down beside its look-alike in view is
+    new for sure); for a re-acquisition after an absence, any look-alike does.
+    """
+    p = np.concatenate([b[0] for b in scored])
+    slots = np.concatenate([b[1] for b in scored])
+    X = np.concatenate([b[2] for b in scored])
+    looks = X[:, _APPEARANCE].min(axis=1)
+    stale_time = 2.0 / (1.0 + math.exp(min(cfg.stale_s / cfg.time_scale_s, 700.0)))
+    stale = X[:, _TIME] <= stale_time
+    taken = set(chosen.values())
+    out: dict[int, list[int]] = {}
+    for i in range(n):
+        mine = np.flatnonzero(p == i)
+        if not len(mine):
+            continue
+        own = chosen.get(i)
+        if own is None:
+            ok = mine[stale[mine] & (looks[mine] >= cfg.appearance_min)]
+            ok = ok[~np.isin(slots[ok], list(taken))]
+            best = looks[ok].max() if len(ok) else 0.0
+        else:
+            at = mine[slots[mine] == own]
+            if not len(at) or not stale[at[0]]:
+                continue  # continuity holds: the decision is not in question
+            best = looks[at[0]]
+            ok = mine[(slots[mine] != own) & (looks[mine] >= cfg.appearance_min)]
+        near = ok[looks[ok] >= best - cfg.appearance_margin]
+        if len(near):
+            out[i] = sorted({int(s) for s in slots[near]})
+    return out
 
 
 def _best_pairs(

@@ -167,7 +167,9 @@ def plot(path: Path, run: FamilyRun, scores: dict[str, FamilyScores]) -> None:
                label=label)  # fmt: skip
     ax.axhline(TARGET, color="black", lw=0.8, ls="--", label=f"target {TARGET:.0%}")
     ax.set_xticks(x, [f"{n}*" if n in AMBIGUOUS else n for n in names], rotation=30, ha="right")
-    ax.set_ylim(0.5, 1.005)
+    lowest = min((v for n in names for _, get in metrics if (v := get(scores[n])) is not None),
+                 default=1.0)  # fmt: skip
+    ax.set_ylim(min(0.8, lowest - 0.02), 1.005)
     ax.set_ylabel("accuracy")
     ax.set_title(f"Anchoring by family, {run.split} split ({run.runs} runs each; * ambiguous)")
     ax.grid(alpha=0.3, axis="y")

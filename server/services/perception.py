@@ -237,7 +237,8 @@ class PerceptionService:
 
     async def recent_frames(self, args: Mapping[str, Any]) -> dict[str, Any]:
         """``{after?, partition?, limit?}`` → ``{frames: [{stamp, partition, outcomes:
-        [{percept, symbol, action}], tracked, lost}], kept}``: the outcome of each percept
+        [{percept, symbol, action, alternatives}], tracked, lost}], kept}``: the outcome of
+        each percept (``alternatives``: the anchors an ambiguous one may just as well be)
         of the frames this process anchored, oldest first, after the stamp ``after``
         (seconds), of the last :data:`FRAMES_KEPT`.
 
@@ -257,7 +258,12 @@ class PerceptionService:
                     "stamp": report.t,
                     "partition": frame_partition,
                     "outcomes": [
-                        {"percept": o.percept, "symbol": o.symbol, "action": o.action.value}
+                        {
+                            "percept": o.percept,
+                            "symbol": o.symbol,
+                            "action": o.action.value,
+                            "alternatives": list(o.alternatives),
+                        }
                         for o in report.outcomes
                     ],
                     "tracked": list(report.tracked),

@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from anchoring.management.matcher import MatchConfig, _by_appearance
+from anchoring.management.matcher import MatchConfig, _alternatives, _by_appearance
 
 
 def _time(dt_s: float) -> float:
@@ -54,3 +54,44 @@ def test_which_anchor_a_percept_takes_by_appearance(
 
 def test_a_percept_the_model_matched_is_left_alone() -> None:
     assert _rescue([_row()], matched=True) == []
+
+
+def _alts(
+    rows: list[list[float]], percepts: list[int], chosen: dict[int, int]
+) -> dict[int, list[int]]:
+    p = np.array(percepts, dtype=np.intp)
+    slots = np.arange(len(rows), dtype=np.int32)
+    return _alternatives(
+        max(percepts) + 1, [(p, slots, np.array(rows, dtype=np.float64))], chosen, MatchConfig()
+    )
+
+
+@pytest.mark.parametrize(
+    ("rows", "percepts", "chosen", "expected"),
+    [
+        pytest.param(
+            [_row(dt_s=0.2), _row(dt_s=0.2)], [0, 0], {0: 0}, {},
+            id="re-acquired an anchor seen a frame ago: settled, whatever looks alike",
+        ),
+        pytest.param(
+            [_row(), _row()], [0, 0], {0: 0}, {0: [1]},
+            id="back after an absence, and a look-alike: either",
+        ),
+        pytest.param(
+            [_row(), _row(0.6)], [0, 0], {0: 0}, {},
+            id="back after an absence, the other looks less alike",
+        ),
+        pytest.param(
+            [_row()], [0], {}, {0: [0]}, id="acquired, but an anchor that left looks the same",
+        ),
+        pytest.param(
+            [_row(), _row(dt_s=0.2)], [0, 1], {1: 0}, {},
+            id="acquired, the look-alike re-acquired by another percept: new for sure",
+        ),
+    ],
+)  # fmt: skip
+def test_a_decision_names_its_alternatives_where_continuity_is_broken(
+    rows: list[list[float]], percepts: list[int], chosen: dict[int, int],
+    expected: dict[int, list[int]],
+) -> None:  # fmt: skip
+    assert _alts(rows, percepts, chosen) == expected
