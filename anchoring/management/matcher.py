@@ -453,32 +453,32 @@ def _alternatives(
     new for sure); for a re-acquisition after an absence, any look-alike does.
     """
     p = np.concatenate([b[0] for b in scored])
-    slots = np.concatenate([b[1] for b in scored])
+    slots = np.concatenate([b[1] for b in scored]).astype(np.int64)
     X = np.concatenate([b[2] for b in scored])
-    looks = X[:, _APPEARANCE].min(axis=1)
     stale_time = 2.0 / (1.0 + math.exp(min(cfg.stale_s / cfg.time_scale_s, 700.0)))
     stale = X[:, _TIME] <= stale_time
-    taken = set(chosen.values())
+    own = np.full(n, -1, dtype=np.int64)
+    for i, slot in chosen.items():
+        own[i] = slot
+    mine = slots == own[p]  # the pair of the percept's own decision
+    # Vectorised over all pairs: a frame pays a few numpy calls, not a loop per percept.
+    acquired = own[p] < 0
+    back = np.zeros(n, dtype=bool)
+    back[p[mine & stale]] = True  # re-acquired after an absence
+    if not (acquired.any() or back.any()):
+        return {}
+    looks = X[:, _APPEARANCE].min(axis=1)
+    alike = looks >= cfg.appearance_min
+    free = ~np.isin(slots, own[own >= 0])
+    eligible = np.where(acquired, stale & alike & free, back[p] & ~mine & alike)
+    best = np.zeros(n)
+    np.maximum.at(best, p[acquired & eligible], looks[acquired & eligible])
+    best[p[mine]] = np.where(back[p[mine]], looks[mine], best[p[mine]])
+    near = eligible & (looks >= best[p] - cfg.appearance_margin)
     out: dict[int, list[int]] = {}
-    for i in range(n):
-        mine = np.flatnonzero(p == i)
-        if not len(mine):
-            continue
-        own = chosen.get(i)
-        if own is None:
-            ok = mine[stale[mine] & (looks[mine] >= cfg.appearance_min)]
-            ok = ok[~np.isin(slots[ok], list(taken))]
-            best = looks[ok].max() if len(ok) else 0.0
-        else:
-            at = mine[slots[mine] == own]
-            if not len(at) or not stale[at[0]]:
-                continue  # continuity holds: the decision is not in question
-            best = looks[at[0]]
-            ok = mine[(slots[mine] != own) & (looks[mine] >= cfg.appearance_min)]
-        near = ok[looks[ok] >= best - cfg.appearance_margin]
-        if len(near):
-            out[i] = sorted({int(s) for s in slots[near]})
-    return out
+    for i, slot in zip(p[near].tolist(), slots[near].tolist(), strict=True):
+        out.setdefault(i, []).append(slot)
+    return {i: sorted(set(v)) for i, v in out.items()}
 
 
 def _best_pairs(
