@@ -15,6 +15,9 @@ class_flicker        the CNN's top class flickers between related classes (cup /
                      comes back, another slides.
 clutter              20-24 small objects crowded within 0.5 m²; one leaves and comes back, one
                      slides into a gap.
+moved_far            on a 3.6 m table the camera looks at an object that looks like nothing
+                     else, turns to the far end, and comes back to where the object was put
+                     meanwhile: 1-2 m from where it stood.
 revisit              the robot sees a table for 3 s and comes back 30-120 minutes later: most
                      objects stand where they stood (some nudged a few cm), one is gone, and
                      1-2 new ones stand there, one of them often a twin of an object present.
@@ -35,6 +38,7 @@ from numpy.typing import NDArray
 
 from anchoring.sim.scenarios.confusion import ConfusionModel
 from anchoring.sim.scenarios.library import (
+    DURATION_S,
     FPS,
     TABLE_CATEGORIES,
     Scenario,
@@ -244,6 +248,42 @@ def clutter(seed: int) -> Scenario:
     )  # fmt: skip
 
 
+def moved_far(seed: int) -> Scenario:
+    """An object with a unique look is moved 1-2 m while the camera looks elsewhere."""
+    rng = np.random.default_rng([seed, 16])
+    table = Table(size=(3.6, 1.0))
+    placer = _Placer(rng, table, x_range=1.6)
+    cat = TABLE_CATEGORIES[int(rng.integers(len(TABLE_CATEGORIES)))]
+    side = float(rng.choice([-1.0, 1.0]))
+    xy = (side * float(rng.uniform(1.0, 1.5)), float(rng.uniform(-0.2, 0.25)))
+    # 1-2 m towards the middle, but short of what the camera sees from the far end (module
+    # docs: the camera looks away, the object is moved, the camera comes to its new place)
+    far = -side * 1.6
+    lo, hi = sorted((xy[0] - side * 1.0, xy[0] - side * min(2.0, abs(xy[0]) + 0.5)))
+    new_xy = (float(rng.uniform(lo, hi)), float(rng.uniform(-0.2, 0.25)))
+    radius = 0.5 * math.hypot(*CATALOG[cat].size[:2])
+    placer.placed += [(*xy, radius), (*new_xy, radius)]  # keep both places free
+    others = _background(
+        rng, placer, table=table, first_id=2, n=int(rng.integers(6, 10)), exclude=(cat,)
+    )
+    obj = _obj(1, cat, table, xy, rng)
+    t_move = 4.0
+    pan_keys = ((0.0, xy[0]), (1.0, xy[0]), (3.5, far), (4.5, far), (6.5, new_xy[0]),
+                (DURATION_S, new_xy[0]))  # fmt: skip
+    keys = (
+        Keyframe(0.0, obj.position, obj.yaw),
+        Keyframe(t_move, obj.position, obj.yaw),
+        Keyframe(t_move + 0.01, _on_table(table, obj, new_xy), obj.yaw),
+    )
+    return Scenario(
+        "moved_far",
+        seed,
+        _sequence([Track(obj, keys), *others], table, pan=pan_keys),
+        (f"{cat} #1 moved {math.dist(xy, new_xy) * 100:.0f} cm at t={t_move:.1f}s while the "
+         f"camera looks at x={far:+.1f} m",),
+    )  # fmt: skip
+
+
 def revisit(seed: int) -> Scenario:
     """The robot comes back to a table after half an hour or more (anchors hours old)."""
     rng = np.random.default_rng([seed, 15])
@@ -294,5 +334,6 @@ HARD_BUILDERS: Final = {
     "long_absence": long_absence,
     "class_flicker": class_flicker,
     "clutter": clutter,
+    "moved_far": moved_far,
     "revisit": revisit,
 }

@@ -107,3 +107,18 @@ def test_revisit_comes_back_after_half_an_hour_or_more_to_a_changed_table(seed: 
     assert len(seen_before - seen_after) == 1  # one taken away
     assert 1 <= len(seen_after - seen_before) <= 2  # one or two new
     assert len(seen_before & seen_after) >= 3
+
+
+@pytest.mark.parametrize("seed", [5_002, 10_005])
+def test_moved_far_moves_an_object_one_to_two_metres_out_of_view(seed: int) -> None:
+    sc = build("moved_far", seed)
+    track = sc.sequence.tracks[0]
+    start, end = track.keys[0].position, track.keys[-1].position
+    assert 1.0 <= math.dist(start[:2], end[:2]) <= 2.0
+    assert track.obj.category not in {t.obj.category for t in sc.sequence.tracks[1:]}
+    t_move = track.keys[1].t
+    seen = {t.object_id for t in render(sc.sequence.scene_at(t_move)).truth if t.visible}
+    assert 1 not in seen  # moved while out of view
+    later = [t for t in sc.sequence.times() if t > t_move + 2.0]
+    at_end = render(sc.sequence.scene_at(float(later[-1]))).truth
+    assert any(t.object_id == 1 and t.visible for t in at_end)  # and seen at its new place
