@@ -48,9 +48,18 @@ from anchoring.sim.scenarios.library import (
     _on_table,
     _Placer,
     _sequence,
+    _subject_among_others,
     default_camera,
 )
-from anchoring.sim.scenes import CATALOG, Keyframe, Sequence, Table, Track, make_object
+from anchoring.sim.scenes import (
+    CATALOG,
+    Keyframe,
+    SceneObject,
+    Sequence,
+    Table,
+    Track,
+    make_object,
+)
 
 # Footprints under ~10 cm: 20+ of them fit in 0.5 m² with gaps a segmenter can see.
 SMALL_CATEGORIES: Final = (
@@ -143,12 +152,7 @@ def long_absence(seed: int) -> Scenario:
     rng = np.random.default_rng([seed, 12])
     table = Table()
     placer = _Placer(rng, table)
-    cat = TABLE_CATEGORIES[int(rng.integers(len(TABLE_CATEGORIES)))]
-    xy = placer.place(cat)
-    obj = _obj(1, cat, table, xy, rng)
-    others = _background(
-        rng, placer, table=table, first_id=2, n=int(rng.integers(3, 6)), exclude=(cat,)
-    )
+    cat, xy, obj, others = _subject_among_others(rng, table, placer)
     moved = seed % 2 == 1
     new_xy = xy
     if moved:
@@ -182,6 +186,33 @@ def long_absence(seed: int) -> Scenario:
     )
 
 
+def _return_and_slide(
+    objs: list[SceneObject],
+    rng: np.random.Generator,
+    *,
+    slide: tuple[float, float],
+    slide_s: float,
+) -> tuple[list[Track], tuple[float, float, float], float]:
+    """#1 leaves the view and comes back to its place, #2 slides up to ``slide`` (x, y)
+    metres over ``slide_s`` seconds, the rest stand. Returns the tracks, (leave, back,
+    slide start) and the distance slid."""
+    leave = float(rng.uniform(1.0, 2.5))
+    back = leave + float(rng.uniform(1.5, 3.0))
+    mover = objs[1]
+    dx = float(rng.uniform(-slide[0], slide[0]))
+    dy = float(rng.uniform(-slide[1], slide[1]))
+    to = (mover.position[0] + dx, mover.position[1] + dy, mover.position[2])
+    t_slide = float(rng.uniform(2.0, 5.0))
+    tracks = [
+        _away_and_back(objs[0], leave, back, objs[0].position),
+        Track(mover, (Keyframe(0.0, mover.position, mover.yaw),
+                      Keyframe(t_slide, mover.position, mover.yaw),
+                      Keyframe(t_slide + slide_s, to, mover.yaw))),
+        *(Track(o) for o in objs[2:]),
+    ]  # fmt: skip
+    return tracks, (leave, back, t_slide), math.dist(mover.position[:2], to[:2])
+
+
 def class_flicker(seed: int) -> Scenario:
     """The CNN's class flickers among look-alike classes while objects leave and slide."""
     rng = np.random.default_rng([seed, 13])
@@ -191,19 +222,8 @@ def class_flicker(seed: int) -> Scenario:
         ["beer_bottle", "water_bottle", "pop_bottle", "apple", "orange", "tennis_ball"],
         size=int(rng.integers(2, 4)), replace=False))]  # fmt: skip
     objs = [_obj(i + 1, c, table, placer.place(c), rng) for i, c in enumerate(cats)]
-    leave = float(rng.uniform(1.0, 2.5))
-    back = leave + float(rng.uniform(1.5, 3.0))
-    mover = objs[1]
-    to = (mover.position[0] + float(rng.uniform(-0.1, 0.1)),
-          mover.position[1] + float(rng.uniform(-0.06, 0.06)), mover.position[2])  # fmt: skip
-    t_slide = float(rng.uniform(2.0, 5.0))
-    tracks = [
-        _away_and_back(objs[0], leave, back, objs[0].position),
-        Track(mover, (Keyframe(0.0, mover.position, mover.yaw),
-                      Keyframe(t_slide, mover.position, mover.yaw),
-                      Keyframe(t_slide + 1.5, to, mover.yaw))),
-        *(Track(o) for o in objs[2:]),
-    ]  # fmt: skip
+    tracks, (leave, back, t_slide), _ = _return_and_slide(objs, rng, slide=(0.1, 0.06),
+                                                         slide_s=1.5)  # fmt: skip
     return Scenario(
         "class_flicker",
         seed,
@@ -226,25 +246,14 @@ def clutter(seed: int) -> Scenario:
     for i in range(n):
         cat = SMALL_CATEGORIES[int(rng.integers(len(SMALL_CATEGORIES)))]
         objs.append(_obj(i + 1, cat, table, placer.place(cat), rng))
-    leave = float(rng.uniform(1.0, 2.5))
-    back = leave + float(rng.uniform(1.5, 3.0))
-    mover = objs[1]
-    to = (mover.position[0] + float(rng.uniform(-0.04, 0.04)),
-          mover.position[1] + float(rng.uniform(-0.03, 0.03)), mover.position[2])  # fmt: skip
-    t_slide = float(rng.uniform(2.0, 5.0))
-    tracks = [
-        _away_and_back(objs[0], leave, back, objs[0].position),
-        Track(mover, (Keyframe(0.0, mover.position, mover.yaw),
-                      Keyframe(t_slide, mover.position, mover.yaw),
-                      Keyframe(t_slide + 1.0, to, mover.yaw))),
-        *(Track(o) for o in objs[2:]),
-    ]  # fmt: skip
+    tracks, (leave, back, t_slide), slid = _return_and_slide(objs, rng, slide=(0.04, 0.03),
+                                                            slide_s=1.0)  # fmt: skip
     return Scenario(
         "clutter",
         seed,
         _sequence(tracks, table),
         (f"{n} objects within 0.46 m²", f"#1 away {leave:.1f}-{back:.1f}s, back at its place",
-         f"#2 slides {math.dist(mover.position[:2], to[:2]) * 100:.0f} cm at t={t_slide:.1f}s"),
+         f"#2 slides {slid * 100:.0f} cm at t={t_slide:.1f}s"),
     )  # fmt: skip
 
 

@@ -271,17 +271,25 @@ def leave_return(seed: int) -> Scenario:
     )
 
 
-def moved_unseen(seed: int) -> Scenario:
-    """An object leaves the field of view and is put back elsewhere."""
-    rng = np.random.default_rng([seed, 3])
-    table = Table()
-    placer = _Placer(rng, table)
+def _subject_among_others(
+    rng: np.random.Generator, table: Table, placer: _Placer
+) -> tuple[str, tuple[float, float], SceneObject, list[Track]]:
+    """Object #1 of a random class, and 3-5 others (#2...) of other classes."""
     cat = TABLE_CATEGORIES[int(rng.integers(len(TABLE_CATEGORIES)))]
     xy = placer.place(cat)
     obj = _obj(1, cat, table, xy, rng)
     others = _background(
         rng, placer, table=table, first_id=2, n=int(rng.integers(3, 6)), exclude=(cat,)
     )
+    return cat, xy, obj, others
+
+
+def moved_unseen(seed: int) -> Scenario:
+    """An object leaves the field of view and is put back elsewhere."""
+    rng = np.random.default_rng([seed, 3])
+    table = Table()
+    placer = _Placer(rng, table)
+    cat, xy, obj, others = _subject_among_others(rng, table, placer)
     placer.release(xy)
     new_xy = placer.place(cat, away_from=xy, min_distance=0.25)
     leave = float(rng.uniform(1.0, 2.5))
