@@ -11,6 +11,8 @@ from __future__ import annotations
 import dataclasses
 import hashlib
 import json
+import os
+import uuid
 import zipfile
 from collections.abc import Callable, Iterable
 from pathlib import Path
@@ -82,10 +84,15 @@ def save_frames(path: Path, frames: Iterable[ScenarioFrame]) -> None:
         "meta": np.frombuffer(json.dumps(meta).encode(), dtype=np.uint8),
     }
     path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_suffix(".tmp.npz")
-    with tmp.open("wb") as fh:
-        np.savez_compressed(fh, **arrays)
-    tmp.replace(path)
+    # Each writer its own temporary file: two processes perceiving the same run at once (a
+    # --jobs pool and another command) both write it, and the last rename wins intact.
+    tmp = path.with_suffix(f".{os.getpid()}-{uuid.uuid4().hex[:8]}.tmp.npz")
+    try:
+        with tmp.open("wb") as fh:
+            np.savez_compressed(fh, **arrays)
+        tmp.replace(path)
+    finally:
+        tmp.unlink(missing_ok=True)
 
 
 def load_frames(path: Path) -> list[ScenarioFrame]:

@@ -160,6 +160,18 @@ def test_frame_cache_round_trips(perceived: list[ScenarioFrame], tmp_path: Path)
             assert p.size == q.size
 
 
+def test_writers_of_one_run_at_once_leave_it_whole(
+    perceived: list[ScenarioFrame], tmp_path: Path
+) -> None:
+    from concurrent.futures import ThreadPoolExecutor
+
+    path = tmp_path / "frames.npz"
+    with ThreadPoolExecutor(4) as pool:  # a --jobs pool and another command on one cache
+        list(pool.map(lambda _: save_frames(path, perceived), range(8)))
+    assert [f.labels for f in load_frames(path)] == [f.labels for f in perceived]
+    assert [p.name for p in tmp_path.iterdir()] == ["frames.npz"]  # no temporary left
+
+
 def test_cached_frames_renders_once(tmp_path: Path) -> None:
     sc = build("leave_return", 9)
     counted: list[int] = []
