@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import json
 import zipfile
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from importlib import resources
 from pathlib import Path
@@ -48,7 +48,8 @@ class Kind:
     GAUSSIAN_NB = "gaussian_nb"
     LABEL_SPREADING = "label_spreading"
     TREES = "trees"  # gradient-boosted trees, optionally sigmoid-calibrated
-    ALL: Final = ("svm", "mlp", "knn", "gaussian_nb", "label_spreading", "trees")
+    MEAN = "mean"  # the weighted mean of other models' P(match) (:func:`mean_of`)
+    ALL: Final = ("svm", "mlp", "knn", "gaussian_nb", "label_spreading", "trees", "mean")
 
 
 @dataclass(frozen=True, slots=True, eq=False)
@@ -71,10 +72,22 @@ class MatchModel:
     arrays: Mapping[str, NDArray[Any]]
     meta: Mapping[str, Any] = field(default_factory=dict)
     _hik: tuple[Array, Array, Array, Array] | None = field(default=None, init=False, repr=False)
+    _members: tuple[MatchModel, ...] = field(default=(), init=False, repr=False)
 
     def __post_init__(self) -> None:
         if self.kind not in Kind.ALL:
             raise MatchModelError(f"unknown match model kind {self.kind!r}")
+        if self.kind == Kind.MEAN:
+            members = []
+            for i, (kind, params) in enumerate(
+                zip(self.params["kinds"], self.params["member_params"], strict=True)
+            ):
+                prefix = f"m{i}_"
+                arrays = {
+                    k[len(prefix) :]: v for k, v in self.arrays.items() if k.startswith(prefix)
+                }
+                members.append(MatchModel(kind, params, arrays))
+            object.__setattr__(self, "_members", tuple(members))
         if self.kind == Kind.SVM and self.params.get("kernel") == "hik":
             object.__setattr__(
                 self, "_hik", _hik_tables(self.arrays["support_vectors"], self.arrays["dual_coef"])
@@ -128,6 +141,11 @@ class MatchModel:
             return np.asarray(self.arrays["y"][nearest].mean(axis=1), dtype=np.float64)
         if self.kind == Kind.TREES:
             return trees.probabilities(dict(self.arrays), int(self.params["depth"]), X)
+        if self.kind == Kind.MEAN:  # each member scales its own features
+            weights = self.params["weights"]
+            return _f64(
+                sum(w * m.predict_proba(X) for w, m in zip(weights, self._members, strict=True))
+            )
         if self.kind == Kind.GAUSSIAN_NB:
             theta, var, prior = self.arrays["theta"], self.arrays["var"], self.arrays["prior"]
             jll = np.log(prior)[None, :] - 0.5 * (
@@ -246,6 +264,32 @@ def load_default_model() -> MatchModel:
             ``python -m anchoring.matching.train``).
     """
     return load_model(default_model_path())
+
+
+def mean_of(
+    models: Sequence[MatchModel],
+    weights: Sequence[float] | None = None,
+    meta: Mapping[str, Any] | None = None,
+) -> MatchModel:
+    """A model whose ``P(match)`` is the weighted mean of ``models``' (equal weights by
+    default): one file, the members' arrays prefixed ``m0_``, ``m1_`` ….
+
+    Raises:
+        MatchModelError: no members, a member that is itself a mean, or weights that do not
+            fit (one per member, non-negative, summing to 1).
+    """
+    if not models or any(m.kind == Kind.MEAN for m in models):
+        raise MatchModelError("a mean needs one or more members, none of them a mean")
+    w = [1.0 / len(models)] * len(models) if weights is None else [float(v) for v in weights]
+    if len(w) != len(models) or min(w) < 0 or abs(sum(w) - 1.0) > 1e-9:
+        raise MatchModelError(f"weights {w} do not fit {len(models)} members")
+    arrays = {f"m{i}_{k}": v for i, m in enumerate(models) for k, v in m.arrays.items()}
+    params = {
+        "kinds": [m.kind for m in models],
+        "member_params": [dict(m.params) for m in models],
+        "weights": w,
+    }
+    return MatchModel(Kind.MEAN, params, arrays, dict(meta or {}))
 
 
 # -- export from scikit-learn ----------------------------------------------------------------

@@ -14,14 +14,21 @@ its training report.
 2. **Fit** each candidate classifier. A kernel model's Gram matrix is dense, so those
    (:data:`SAMPLED`) are fitted on at most ``MAX_PAIRS`` pairs: the informative ones
    (:func:`informative`, up to half) and a random sample of the rest; the others on all.
+   With the ν-SVM and the MLP among them, their equal-weight mean (of ``P(match)``,
+   :func:`~anchoring.matching.model.mean_of`) is a candidate too.
 3. **Choose** on the tune split: each candidate anchors every tune family
-   (``anchor-eval families --split tune``), and a scale check anchors grocery-scale frames
+   (``anchor-eval families --split tune``) and the tracking scenarios :data:`TRACKING`
+   (``anchor-scenario NAME --split tune``, with the tracker), and a scale check anchors
+   grocery-scale frames
    (:mod:`anchoring.sim.grocery_frames`: 10,000 anchors last seen an hour ago, 15
-   re-observed and 5 new objects a frame, generator seed 5,000). Of the candidates that
-   re-observe and acquire at least :data:`SCALE_MIN` there, the best mean IDF1 over the
-   unambiguous families wins (ties: the cheaper per call). The scenario families alone do
-   not hold hour-old anchors among thousands of look-alikes: gradient-boosted trees won
-   them and then re-acquired new objects as old look-alikes at scale.
+   re-observed and 5 new objects a frame, 40 places, generator seed 5,000). Of the candidates that
+   re-observe and acquire at least :data:`SCALE_MIN` there, the one that meets the most of
+   issue 11's targets on tune wins, then the best mean IDF1 over the unambiguous families
+   and the tracking scenarios (ties: the cheaper per call). The
+   scenario families alone hold neither hour-old anchors among thousands of look-alikes
+   nor identical cups swapped by a hand: gradient-boosted trees won them and then
+   re-acquired new objects as old look-alikes at scale, and an MLP won them and lost the
+   ball's cup in 7.5% of the shell games.
 4. **Write** the winner to ``--out`` (default ``var/models/match_model.npz``; ``--install``:
    the shipped ``anchoring/matching/data/default_match_model.npz``), its header's ``meta``
    holding the report (data, split, hyperparameters, metrics), and the whole comparison
@@ -72,6 +79,8 @@ STALE_TIME_SIM: Final = 0.5  # Eq 4.5 below 0.5: the anchor was unseen for secon
 SCALE_ANCHORS: Final = 10_000
 SCALE_SEED: Final = 5_000  # the grocery generator's tune seed (bench.matching reports 10,000)
 SCALE_MIN: Final = 0.95
+# Tracking scenarios in the choice: (name, swaps), scored by IDF1 like the families.
+TRACKING: Final = (("apple_hand", None), ("shell_game", 10))
 
 
 def informative(pairs: PairSet) -> NDArray[np.bool_]:
@@ -129,13 +138,17 @@ def train(
     seeds: Sequence[int],
     families: Sequence[str],
     max_pairs: int = MAX_PAIRS,
-) -> MatchModel:
-    """Check ``name`` on a 70/30 split of ``pairs`` by run, then fit it on all of them."""
+) -> tuple[MatchModel, MatchModel]:
+    """Check ``name`` on a 70/30 split of ``pairs`` by run, then fit it on all of them.
+
+    Returns:
+        the model fitted on all pairs, and the one fitted on the 70% side (its check).
+    """
     from sklearn import __version__ as sklearn_version
 
     train_side, test_side = split_by_run(pairs)
-    check = pair_scores(test_side.y, export_model(fit(name, train_side, max_pairs=max_pairs))
-                        .predict(test_side.X))  # fmt: skip
+    checked = export_model(fit(name, train_side, max_pairs=max_pairs))
+    check = pair_scores(test_side.y, checked.predict(test_side.X))
     estimator = fit(name, pairs, max_pairs=max_pairs)
     meta = {
         "classifier": name.value,
@@ -154,7 +167,29 @@ def train(
         },
         "split_70_30": {"accuracy": check.accuracy, "f1": check.f1, "test_pairs": check.n},
     }
-    return export_model(estimator, meta)
+    return export_model(estimator, meta), checked
+
+
+MEAN: Final = (ClassifierName.NU_SVM_HIK, ClassifierName.MLP)  # members of the mean candidate
+
+
+def mean_candidate(members: Sequence[tuple[MatchModel, MatchModel]], pairs: PairSet) -> MatchModel:
+    """The equal-weight mean of the members' ``P(match)`` (fitted, checked pairs), checked
+    on the same 70/30 split."""
+    from anchoring.matching.model import mean_of
+
+    _, test_side = split_by_run(pairs)
+    check = pair_scores(test_side.y, mean_of([c for _, c in members]).predict(test_side.X))
+    first = members[0][0].meta
+    meta = {
+        "classifier": "+".join(str(m.meta["classifier"]) for m, _ in members),
+        "trained": first["trained"],
+        "sklearn": first["sklearn"],
+        "hyperparameters": {"weights": "equal", "members": [m.meta for m, _ in members]},
+        "data": first["data"],
+        "split_70_30": {"accuracy": check.accuracy, "f1": check.f1, "test_pairs": check.n},
+    }
+    return mean_of([m for m, _ in members], meta=meta)
 
 
 def call_cost_us(model: MatchModel, pairs: int, *, repeats: int = 300) -> float:
@@ -173,10 +208,14 @@ def scale_check(
     *,
     anchors: int = SCALE_ANCHORS,
     seed: int = SCALE_SEED,
-    visits: int = 10,
+    visits: int = 40,
     per_visit: int = 10,
 ) -> dict[str, float]:
-    """Re-observation and new-object accuracy on grocery-scale warm frames (module docs)."""
+    """Re-observation and new-object accuracy on grocery-scale warm frames (module docs).
+
+    40 visits hold 200 new objects and 600 re-observed anchors: with 10 (50 new objects)
+    one object is 2 points, and the same ν-SVM measured 0.92 there and 0.965 on 40.
+    """
     import asyncio
 
     from scipy.spatial import cKDTree
@@ -213,12 +252,13 @@ def scale_check(
 class Candidate:
     """One trained classifier and how it did on the tune split."""
 
-    name: ClassifierName
+    name: str  # the classifier, or the members of a mean ("nu_svm_hik+mlp")
     model: MatchModel
     tune: dict[str, Any]  # anchor-eval families' summary
-    idf1_mean: float  # over the unambiguous tune families
+    idf1_mean: float  # over the unambiguous tune families and the tracking scenarios
     cost_us: dict[str, float]
     scale: dict[str, float]
+    tracking: dict[str, dict[str, Any]]  # anchor-scenario's aggregate per scenario
 
     @property
     def holds_at_scale(self) -> bool:
@@ -234,7 +274,7 @@ def _tune(
     cache: Path | None,
     jobs: int,
     progress: bool,
-) -> tuple[dict[str, Any], float]:
+) -> tuple[dict[str, Any], list[float]]:
     from anchoring.matching.family_eval import evaluate, plan, summary
     from anchoring.sim.scenarios import AMBIGUOUS
     from anchoring.sim.scenarios.splits import Split
@@ -243,7 +283,32 @@ def _tune(
     run = plan(Split.TUNE, runs, names=names, model=path, cache=cache, jobs=jobs)
     scores = evaluate(run, progress=progress)
     clear = [s.idf1 for name, s in scores.items() if name in run.families and name not in AMBIGUOUS]
-    return summary(run, scores), float(np.mean(clear))
+    return summary(run, scores), clear
+
+
+def tracking_tune(
+    model: MatchModel, runs: int, *, cache: Path | None, progress: bool = True
+) -> dict[str, dict[str, Any]]:
+    """Each :data:`TRACKING` scenario over ``runs`` tune seeds, with the tracker."""
+    from tqdm import tqdm
+
+    from anchoring.sim.scenarios.cache import cached_frames
+    from anchoring.sim.scenarios.splits import Split, seeds
+    from anchoring.sim.scenarios.unobserved import build_tracking
+    from anchoring.tracking.cli import make_tracker
+    from anchoring.tracking.evaluate import aggregate, cache_dir_for, run_once
+
+    out = {}
+    for name, swaps in TRACKING:
+        results = []
+        for seed in tqdm(seeds(Split.TUNE, runs), desc=name, disable=not progress,
+                         file=sys.stderr, leave=False):  # fmt: skip
+            scenario = build_tracking(name, seed, swaps=swaps)
+            where = cache_dir_for(scenario, cache) if cache is not None else None
+            frames = cached_frames(scenario, seed=seed, cache_dir=where)
+            results.append(run_once(scenario, frames, tracker=make_tracker(scenario), model=model))
+        out[name if swaps is None else f"{name}_{swaps}"] = aggregate(results)
+    return out
 
 
 def compare(
@@ -275,23 +340,53 @@ def compare(
               file=sys.stderr) as bar:  # fmt: skip
         pairs = training_pairs(scenarios, cache_dir=cache, progress=bar.update)
     out = []
-    for name in names:
-        model = train(name, pairs, seeds=seeds, families=families)
-        tune, idf1 = _tune(
-            model, work / f"{name.value}.npz", tune_runs, names=tune_families, cache=cache,
+    trained = {name: train(name, pairs, seeds=seeds, families=families) for name in names}
+    models = {name.value: model for name, (model, _) in trained.items()}
+    if all(m in trained for m in MEAN):
+        mean = mean_candidate([trained[m] for m in MEAN], pairs)
+        models[str(mean.meta["classifier"])] = mean
+    for label, model in models.items():
+        tune, idf1s = _tune(
+            model, work / f"{label}.npz", tune_runs, names=tune_families, cache=cache,
             jobs=jobs, progress=progress,
         )  # fmt: skip
+        tracking = tracking_tune(model, tune_runs, cache=cache, progress=progress)
+        idf1 = float(np.mean([*idf1s, *(t["idf1"] for t in tracking.values())]))
         cost = {f"{n}_pairs": call_cost_us(model, n) for n in (16, 64)}
-        out.append(Candidate(name, model, tune, idf1, cost, scale_check(model)))
+        out.append(Candidate(label, model, tune, idf1, cost, scale_check(model), tracking))
     return out
 
 
+TARGET: Final = 0.97  # issue 11: acquire and re-acquire per unambiguous family
+TRACKING_TARGETS: Final = {
+    "apple_hand": ("kept_rate", 0.99),
+    "shell_game_10": ("cup_right_rate", 0.95),
+}
+
+
+def targets_met(candidate: Candidate) -> int:
+    """How many of issue 11's targets the candidate meets on the tune split."""
+    from anchoring.sim.scenarios import AMBIGUOUS
+
+    met = 0
+    for name, s in candidate.tune["families"].items():
+        if name == "all" or name in AMBIGUOUS:
+            continue
+        rates = [s["acquire"]["accuracy"], s["reacquire"]["accuracy"]]
+        met += all(r is None or r >= TARGET for r in rates)
+    for name, (key, target) in TRACKING_TARGETS.items():
+        met += candidate.tracking.get(name, {}).get(key, 0.0) >= target
+    return met
+
+
 def best(candidates: Sequence[Candidate]) -> Candidate:
-    """Of the candidates that hold at scale (all of them if none does), the best mean tune
-    IDF1; a tie within 0.001 goes to the cheaper call."""
+    """Of the candidates that hold at scale (all of them if none does), the one that meets
+    the most targets on tune, then the best mean IDF1 (within 1e-4: the cheaper call)."""
     pool = [c for c in candidates if c.holds_at_scale] or list(candidates)
+    most = max(targets_met(c) for c in pool)
+    pool = [c for c in pool if targets_met(c) == most]
     top = max(c.idf1_mean for c in pool)
-    near = [c for c in pool if c.idf1_mean >= top - 1e-3]
+    near = [c for c in pool if c.idf1_mean >= top - 1e-4]
     return min(near, key=lambda c: c.cost_us["64_pairs"])
 
 
@@ -305,12 +400,16 @@ def report_markdown(candidates: Sequence[Candidate], chosen: Candidate) -> str:
     lines = [
         f"Tune split, {first['runs_per_family']} runs per family "
         f"(seeds {first['seeds'][0]}-{first['seeds'][1]}); "
-        f"chosen: **{chosen.name.value}** (of those that hold at scale, the best mean IDF1 "
-        "over the unambiguous families)",
+        f"chosen: **{chosen.name}** (of those that hold at scale, the one meeting the "
+        "most targets, then the best mean IDF1 over the unambiguous families and the "
+        "tracking scenarios)",
         "",
-        row("", [c.name.value for c in candidates]),
+        row("", [c.name for c in candidates]),
         "|---|" + "---:|" * len(candidates),
-        row("mean IDF1 (unambiguous)", [f"{c.idf1_mean:.4f}" for c in candidates]),
+        row("tune targets met", [str(targets_met(c)) for c in candidates]),
+        row(
+            "mean IDF1 (unambiguous families, tracking)", [f"{c.idf1_mean:.4f}" for c in candidates]
+        ),
         row(
             "70/30 pair accuracy (train split)",
             [f"{c.model.meta['split_70_30']['accuracy']:.4f}" for c in candidates],
@@ -324,6 +423,18 @@ def report_markdown(candidates: Sequence[Candidate], chosen: Candidate) -> str:
             [f"{c.cost_us['16_pairs']:.0f} / {c.cost_us['64_pairs']:.0f}" for c in candidates],
         ),
     ]
+    for t in candidates[0].tracking:
+        key = "cup_right_rate" if "shell" in t else "kept_rate"
+        label = "ball's cup right" if "shell" in t else "apple keeps its anchor"
+        lines.append(
+            row(
+                f"{t} ({label} / IDF1)",
+                [
+                    f"{c.tracking[t].get(key, 0):.3f} / {c.tracking[t]['idf1']:.3f}"
+                    for c in candidates
+                ],
+            )
+        )
     for f in families:
         cells = []
         for c in candidates:
@@ -385,12 +496,14 @@ def main(argv: list[str] | None = None) -> int:
         return 1
     chosen = best(candidates)
     report = {
-        "chosen": chosen.name.value,
+        "chosen": chosen.name,
         "rule": f"of the candidates re-observing and acquiring >= {SCALE_MIN} in the scale "
-        "check, the best mean IDF1 over the unambiguous tune families; ties to the cheaper call",
+        "check, the one meeting the most tune targets, then the best mean IDF1 over the "
+        "unambiguous tune families and the tracking scenarios; ties to the cheaper call",
         "candidates": [
-            {"classifier": c.name.value, "meta": dict(c.model.meta), "tune": c.tune,
-             "idf1_mean": c.idf1_mean, "call_us": c.cost_us, "scale_check": c.scale}
+            {"classifier": c.name, "meta": dict(c.model.meta), "tune": c.tune,
+             "idf1_mean": c.idf1_mean, "call_us": c.cost_us, "scale_check": c.scale,
+             "tracking": c.tracking}
             for c in candidates
         ],
     }  # fmt: skip
@@ -400,6 +513,7 @@ def main(argv: list[str] | None = None) -> int:
         chosen.model.arrays,
         {**chosen.model.meta, "tune": {"idf1_mean": chosen.idf1_mean, "call_us": chosen.cost_us,
                                        "scale_check": chosen.scale,
+                                       "tracking": chosen.tracking,
                                        "families": chosen.tune["families"]}},
     )  # fmt: skip
     path = model.save(out)
@@ -407,7 +521,7 @@ def main(argv: list[str] | None = None) -> int:
     markdown = report_markdown(candidates, chosen)
     path.with_suffix(".report.md").write_text(markdown)
     print(markdown)
-    print(f"{path}: {path.stat().st_size} bytes, {chosen.name.value}")
+    print(f"{path}: {path.stat().st_size} bytes, {chosen.name}")
     return 0
 
 

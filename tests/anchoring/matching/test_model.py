@@ -25,6 +25,7 @@ from anchoring.matching.model import (
     export_model,
     load_default_model,
     load_model,
+    mean_of,
 )
 
 
@@ -126,3 +127,29 @@ def test_shipped_model_tells_the_same_object_from_another() -> None:
     assert model.predict(back)[0]
     assert not model.predict(other)[0]
     assert not model.predict(twin)[0]
+
+
+def test_a_mean_of_models_is_one_file_with_the_mean_probability(
+    data: tuple[Any, Any, Any], tmp_path: Path
+) -> None:
+    X, y, X_new = data
+    svm = export_model(make_classifier(ClassifierName.NU_SVM_HIK).fit(X, y))
+    mlp = export_model(make_classifier(ClassifierName.MLP).fit(X, y))
+    mean = load_model(mean_of([svm, mlp], [0.25, 0.75]).save(tmp_path / "mean.npz"))
+    expected = 0.25 * svm.predict_proba(X_new) + 0.75 * mlp.predict_proba(X_new)
+    np.testing.assert_allclose(mean.predict_proba(X_new), expected, atol=1e-12)
+    np.testing.assert_array_equal(mean.predict(X_new), expected > 0.5)
+
+
+@pytest.mark.parametrize(
+    ("weights", "nested", "message"),
+    [([0.5, 0.6], False, "do not fit"), ([1.0], False, "do not fit"), (None, True, "none of them")],
+)
+def test_a_mean_that_does_not_fit_is_refused(
+    data: tuple[Any, Any, Any], weights: list[float] | None, nested: bool, message: str
+) -> None:
+    X, y, _ = data
+    nb = export_model(make_classifier(ClassifierName.NAIVE_BAYES).fit(X, y))
+    members = [mean_of([nb]), nb] if nested else [nb, nb]
+    with pytest.raises(MatchModelError, match=message):
+        mean_of(members, weights)
