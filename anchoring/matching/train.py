@@ -330,8 +330,16 @@ def compare(
     """
     from tqdm import tqdm
 
-    from anchoring.sim.scenarios import AMBIGUOUS
+    from anchoring.sim.scenarios import AMBIGUOUS, BUILDERS
+    from anchoring.sim.scenarios.splits import Split, check_family
 
+    for family in families or ():
+        if family not in BUILDERS:
+            raise KeyError(f"unknown scenario {family!r}; known: {', '.join(BUILDERS)}")
+        check_family(Split.TRAIN, family)
+        check_family(Split.TUNE, family)
+    if families and all(f in AMBIGUOUS for f in families):
+        raise ValueError("no unambiguous family to train on")
     seeds = tuple(range(train_runs))
     tune_families = tuple(families) if families else None
     families = [f for f in families if f not in AMBIGUOUS] if families else training_families()
