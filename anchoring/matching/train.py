@@ -290,24 +290,17 @@ def tracking_tune(
     model: MatchModel, runs: int, *, cache: Path | None, progress: bool = True
 ) -> dict[str, dict[str, Any]]:
     """Each :data:`TRACKING` scenario over ``runs`` tune seeds, with the tracker."""
-    from tqdm import tqdm
-
-    from anchoring.sim.scenarios.cache import cached_frames
-    from anchoring.sim.scenarios.splits import Split, seeds
-    from anchoring.sim.scenarios.unobserved import build_tracking
-    from anchoring.tracking.cli import make_tracker
-    from anchoring.tracking.evaluate import aggregate, cache_dir_for, run_once
+    from anchoring.sim.scenarios.splits import Split, first_seed
+    from anchoring.tracking.cli import run_scenarios
+    from anchoring.tracking.evaluate import aggregate
 
     out = {}
     for name, swaps in TRACKING:
-        results = []
-        for seed in tqdm(seeds(Split.TUNE, runs), desc=name, disable=not progress,
-                         file=sys.stderr, leave=False):  # fmt: skip
-            scenario = build_tracking(name, seed, swaps=swaps)
-            where = cache_dir_for(scenario, cache) if cache is not None else None
-            frames = cached_frames(scenario, seed=seed, cache_dir=where)
-            results.append(run_once(scenario, frames, tracker=make_tracker(scenario), model=model))
-        out[name if swaps is None else f"{name}_{swaps}"] = aggregate(results)
+        results = run_scenarios(
+            name, runs=runs, seed=first_seed(Split.TUNE), modes=["tracker"], swaps=swaps,
+            cache=cache, progress=progress, model=model,
+        )  # fmt: skip
+        out[name if swaps is None else f"{name}_{swaps}"] = aggregate(results["tracker"])
     return out
 
 

@@ -33,6 +33,7 @@ from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 from typing import Any
 
+from anchoring.matching.model import MatchModel
 from anchoring.sim.scenarios.families import BUILDERS, build
 from anchoring.sim.scenarios.library import Scenario
 from anchoring.sim.scenarios.runner import ScenarioFrame
@@ -108,8 +109,10 @@ def run_scenarios(
     jobs: int = 1,
     progress: bool = True,
     view: bool = False,
+    model: MatchModel | None = None,
 ) -> dict[str, list[RunResult]]:
-    """Run ``runs`` seeded runs of scenario ``name`` in each mode (``tracker``, ``no_tracker``).
+    """Run ``runs`` seeded runs of scenario ``name`` in each mode (``tracker``, ``no_tracker``),
+    matched by ``model`` (default: the shipped one).
 
     Raises:
         KeyError, ValueError: as :func:`make_scenario`.
@@ -129,7 +132,7 @@ def run_scenarios(
                 scenario = make_scenario(name, task[1], swaps)
                 for mode in modes:
                     tracker = make_tracker(scenario, view=view) if MODES[mode] else None
-                    results[mode].append(run_once(scenario, frames, tracker=tracker))
+                    results[mode].append(run_once(scenario, frames, tracker=tracker, model=model))
                 bar.update(1)
                 last = results[modes[0]][-1]
                 bar.set_postfix(switches=last.scores.id_switches)
