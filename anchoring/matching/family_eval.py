@@ -29,7 +29,7 @@ from typing import Any, Final
 
 from anchoring.replay.recording import RecordedFrame, frame_line, parse_line
 from anchoring.replay.scoring import ALL, FamilyScores, score, scores_table
-from anchoring.sim.scenarios.families import AMBIGUOUS, BUILDERS, build
+from anchoring.sim.scenarios.families import AMBIGUOUS, BUILDERS
 from anchoring.sim.scenarios.runner import ScenarioFrame
 from anchoring.sim.scenarios.splits import Split, SplitError, check_family, families, seeds
 
@@ -73,15 +73,6 @@ def plan(
     return FamilyRun(split, chosen, runs, first, **options)
 
 
-def _perceive(task: tuple[str, int, str | None]) -> list[ScenarioFrame]:
-    """Render and perceive one run (in a worker process when ``jobs`` > 1)."""
-    from anchoring.sim.scenarios.cache import cached_frames
-
-    name, seed, cache = task
-    scenario = build(name, seed)
-    return cached_frames(scenario, seed=seed, cache_dir=Path(cache) if cache else None)
-
-
 def _recorded(name: str, seed: int, frames: Sequence[ScenarioFrame]) -> Iterator[RecordedFrame]:
     """The run as the lines of a recording, read back as ``anchor-replay`` reads them."""
     for f in frames:
@@ -98,9 +89,10 @@ def evaluate(run: FamilyRun, *, progress: bool = True) -> dict[str, FamilyScores
     from tqdm import tqdm
 
     from anchoring.replay.cli import replay_local
+    from anchoring.tracking.cli import perceived_run
 
     tasks = [
-        (name, seed, str(run.cache) if run.cache else None)
+        (name, seed, None, str(run.cache) if run.cache else None)
         for name in run.families
         for seed in range(run.start, run.start + run.runs)
     ]
@@ -109,8 +101,8 @@ def evaluate(run: FamilyRun, *, progress: bool = True) -> dict[str, FamilyScores
                file=sys.stderr)  # fmt: skip
     pool = ProcessPoolExecutor(max_workers=run.jobs) if run.jobs > 1 else None
     try:
-        results = pool.map(_perceive, tasks) if pool is not None else map(_perceive, tasks)
-        for (name, seed, _), frames in zip(tasks, results, strict=True):
+        results = pool.map(perceived_run, tasks) if pool is not None else map(perceived_run, tasks)
+        for (name, seed, _, _), frames in zip(tasks, results, strict=True):
             recorded.extend(_recorded(name, seed, frames))
             bar.update(1)
     finally:

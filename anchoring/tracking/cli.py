@@ -82,7 +82,7 @@ def make_tracker(scenario: Scenario, *, view: bool = False) -> AnchorTracker:
     return AnchorTracker(view_at=camera_view_at(scenario) if view else None)
 
 
-def _frames(args: tuple[str, int, int | None, str | None]) -> list[ScenarioFrame]:
+def perceived_run(args: tuple[str, int, int | None, str | None]) -> list[ScenarioFrame]:
     """Render and perceive one run (in a worker process when ``--jobs`` > 1)."""
     from anchoring.sim.scenarios.cache import cached_frames
 
@@ -123,10 +123,10 @@ def run_scenarios(
     with _bar(runs, name, progress) as bar:
         if jobs > 1:
             pool = ProcessPoolExecutor(max_workers=jobs)
-            frame_sets = pool.map(_frames, tasks)
+            frame_sets = pool.map(perceived_run, tasks)
         else:
             pool = None
-            frame_sets = map(_frames, tasks)
+            frame_sets = map(perceived_run, tasks)
         try:
             for task, frames in zip(tasks, frame_sets, strict=True):
                 scenario = make_scenario(name, task[1], swaps)
@@ -170,7 +170,7 @@ def record_scenarios(
     count, offset = 0, 0.0
     with path.open("w", encoding="utf-8") as out, _bar(runs, name, progress) as bar:
         for i in range(runs):
-            frames = _frames((name, seed + i, swaps, str(cache) if cache else None))
+            frames = perceived_run((name, seed + i, swaps, str(cache) if cache else None))
             if not frames:
                 continue
             shift = offset - frames[0].t if i else 0.0
