@@ -46,7 +46,7 @@ from anchoring.matching.features import (
     percept_classes,
 )
 from anchoring.matching.model import MatchModel
-from anchoring.matching.similarity import TIME_SCALE_S
+from anchoring.matching.similarity import TIME_SCALE_S, time_similarity
 from anchoring.perception.percept import PerceptAttributes
 from anchoring.store import AnchorIndex
 
@@ -411,9 +411,9 @@ def _by_appearance(
     p, slots, X = p[unmatched], slots[unmatched], X[unmatched]
     looks = X[:, _APPEARANCE].min(axis=1)
 
-    # Eq 4.5 is 2 / (1 + e^(Δt / τ)), Eq 4.3 e^(-d): Δt in [stale_s, window], d <= radius
+    # Eq 4.5 of the thresholds, Eq 4.3 e^(-d): Δt in [stale_s, window], d <= radius
     def time_sim(dt: float) -> float:
-        return 2.0 / (1.0 + math.exp(min(dt / cfg.time_scale_s, 700.0)))
+        return time_similarity(0.0, dt, cfg.time_scale_s)
 
     stale = (X[:, 4] <= time_sim(cfg.stale_s)) & (X[:, 4] >= time_sim(cfg.appearance_window_s))
     stale &= X[:, 2] >= math.exp(-cfg.appearance_radius_m)
@@ -455,7 +455,7 @@ def _alternatives(
     p = np.concatenate([b[0] for b in scored])
     slots = np.concatenate([b[1] for b in scored]).astype(np.int64)
     X = np.concatenate([b[2] for b in scored])
-    stale_time = 2.0 / (1.0 + math.exp(min(cfg.stale_s / cfg.time_scale_s, 700.0)))
+    stale_time = time_similarity(0.0, cfg.stale_s, cfg.time_scale_s)  # Eq 4.5
     stale = X[:, _TIME] <= stale_time
     own = np.full(n, -1, dtype=np.int64)
     for i, slot in chosen.items():
