@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import asyncio
 import contextlib
+import dataclasses
 import heapq
 import logging
 import time
@@ -28,6 +29,7 @@ from dataclasses import dataclass, field
 from enum import StrEnum
 from typing import Any
 
+from anchoring.errors import AnchorNotFoundError, InvalidAnchorError
 from anchoring.grounding.size import VolumeStats, ground_size
 from anchoring.management.index import MatchIndex
 from anchoring.management.matcher import FrameMatcher, MatchConfig
@@ -76,6 +78,7 @@ class PerceptOutcome:
     score: float = 0.0
     level: int = -1
     alternatives: tuple[str, ...] = ()  # other anchors it may just as well be (ambiguous)
+    absorbed: str | None = None  # a young anchor found to be ``symbol``, merged into it
 
 
 @dataclass(frozen=True, slots=True, eq=False)
@@ -214,6 +217,7 @@ class AnchorManager:
         outcomes: list[PerceptOutcome | None] = [None] * len(percepts)
         new: list[int] = []
         maybe = {a.percept: a.alternatives for a in assignments if a.alternatives}
+        heal: dict[str, int] = {}  # young anchor -> the percept that found its older one
         for a in assignments:
             old = anchors.get(a.symbol) if a.symbol is not None else None
             if old is None:
@@ -226,8 +230,17 @@ class AnchorManager:
             # commits: the re-acquisition is then re-applied on its new state.
             batch.update(anchor, rebase=redo)
             outcomes[a.percept] = PerceptOutcome(
-                a.percept, anchor.symbol, Action.REACQUIRED, a.score, a.level, a.alternatives
+                a.percept,
+                anchor.symbol,
+                Action.REACQUIRED,
+                a.score,
+                a.level,
+                a.alternatives,
+                a.absorbs,
             )
+            if a.absorbs is not None:
+                heal[a.absorbs] = a.percept
+                self._active.pop(a.absorbs, None)  # not tracked: merged after the frame
         acquired: set[str] = set()
         if new:
             by_category: dict[str, list[int]] = {}
@@ -248,6 +261,14 @@ class AnchorManager:
         tracked, lost = self._track(t, observed, acquired, batch)
         match_s = time.perf_counter() - start
         changes = await self.space.apply(batch)
+        for young, i in heal.items():
+            done = outcomes[i]
+            assert done is not None
+            healed = await self._heal(done.symbol, young)
+            if healed:
+                changes.extend(healed)
+            else:
+                outcomes[i] = dataclasses.replace(done, absorbed=None)
         for symbol in observed:
             self._active[symbol] = t
         for symbol in lost:
@@ -262,6 +283,20 @@ class AnchorManager:
             match_s,
             write_s,
         )
+
+    async def _heal(self, older: str, young: str) -> list[AnchorChange]:
+        """Merge ``young`` into ``older`` (the frame re-acquired it already); the changes.
+
+        Another writer may have deleted or merged either meanwhile: then there is nothing
+        to heal, and the frame stands as committed.
+        """
+        try:
+            changes = await self.space.merge_changes(older, [young])
+        except (AnchorNotFoundError, InvalidAnchorError) as exc:
+            log.info("not healing %s into %s: %s", young, older, exc)
+            return []
+        log.debug("healed %s into %s", young, older)
+        return changes
 
     def _reacquisition(
         self, percept: PerceptAttributes, t: float, color: str, size: str

@@ -25,12 +25,12 @@ import math
 import time
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field, replace
-from typing import Final
 
 import numpy as np
 from numpy.typing import NDArray
 from scipy.optimize import linear_sum_assignment
 
+from anchoring.management.appearance import alternatives, by_appearance, heals
 from anchoring.management.index import MatchIndex
 from anchoring.management.prefilter import (
     FrameKeys,
@@ -46,7 +46,7 @@ from anchoring.matching.features import (
     percept_classes,
 )
 from anchoring.matching.model import MatchModel
-from anchoring.matching.similarity import TIME_SCALE_S, time_similarity
+from anchoring.matching.similarity import TIME_SCALE_S
 from anchoring.perception.percept import PerceptAttributes
 from anchoring.store import AnchorIndex
 
@@ -92,6 +92,18 @@ class MatchConfig:
     appearance_radius_m: float = 2.0
     appearance_window_s: float = 300.0
     stale_s: float = 1.0
+    # Healing (issue 11): an object that comes back half in view (at the image edge of a
+    # moving camera, size similarity ~0.4) is refused and acquired anew, and then keeps the
+    # new anchor, since position and time favour it. While the new anchor is at most
+    # ``heal_window_s`` old, a percept of it that looks like an anchor which left the view
+    # just before the new one appeared (the appearance rule above, with its thresholds)
+    # re-acquires the old anchor and merges the new one into it. 0 turns it off. A partial
+    # view changes the size and f-sum, hardly the colour histogram, while another object
+    # put in the place mostly differs in colour: its colour similarity must reach
+    # ``heal_color_min`` (0.75 keeps every right heal of the tune split and refuses the
+    # wrong ones in `replaced`, at colour similarity 0.54 and 0.64; docs/matching.md).
+    heal_window_s: float = 10.0
+    heal_color_min: float = 0.75
 
 
 @dataclass(frozen=True, slots=True)
@@ -103,8 +115,11 @@ class Assignment:
         symbol: the anchor it re-acquires, ``None`` to acquire a new one.
         score: the model's decision value for the pair (0 for an acquisition).
         level: the pre-filter level the anchor was found at (-1 for an acquisition).
-        alternatives: other anchors the percept may just as well be (:func:`_alternatives`):
-            empty when the decision is not ambiguous.
+        alternatives: other anchors the percept may just as well be
+            (:func:`~anchoring.management.appearance.alternatives`): empty when the decision
+            is not ambiguous.
+        absorbs: an anchor acquired moments ago that is the same object as ``symbol``
+            (:func:`~anchoring.management.appearance.heals`): to be merged into it.
     """
 
     percept: int
@@ -112,6 +127,7 @@ class Assignment:
     score: float = 0.0
     level: int = -1
     alternatives: tuple[str, ...] = ()
+    absorbs: str | None = None
 
 
 @dataclass(slots=True)
@@ -123,6 +139,7 @@ class MatchStats:
         levels: scoring batches run.
         accepted: pairs the model accepted.
         rescued: percepts re-acquired by appearance alone (``MatchConfig.appearance_min``).
+        healed: anchors acquired moments ago found to be an older one (``heal_window_s``).
         candidates: candidates found per (percept, level) looked at.
         seconds, cpu_seconds: wall and thread CPU time of the call.
     """
@@ -131,6 +148,7 @@ class MatchStats:
     levels: int = 0
     accepted: int = 0
     rescued: int = 0
+    healed: int = 0
     candidates: list[int] = field(default_factory=list)
     seconds: float = 0.0
     cpu_seconds: float = 0.0
@@ -312,7 +330,7 @@ class FrameMatcher:
         finally:
             taken.release()
         if rejected:
-            rescued = _by_appearance(has_match, rejected, cfg)
+            rescued = by_appearance(has_match, rejected, cfg)
             if rescued is not None:
                 rp, rs = rescued
                 acc_p.append(rp)
@@ -324,6 +342,8 @@ class FrameMatcher:
         out = self._assign(n, stats, p=acc_p, slots=acc_s, scores=acc_score, levels=acc_level)
         if scored and cfg.appearance_min > 0:
             out = self._with_alternatives(out, scored)
+            if cfg.heal_window_s > 0:
+                out = self._healed(out, scored, t, stats)
         stats.seconds = time.perf_counter() - start
         stats.cpu_seconds = time.thread_time() - cpu
         return out
@@ -335,13 +355,46 @@ class FrameMatcher:
     ) -> list[Assignment]:
         chosen = {a.percept: a.symbol for a in out if a.symbol is not None}
         slot_of = {i: self.index.slot(sym) for i, sym in chosen.items()}
-        found = _alternatives(len(out), scored, slot_of, self.config)
+        found = alternatives(len(out), scored, slot_of, self.config)
         if not found:
             return out
         return [
             replace(a, alternatives=tuple(self.index.symbols(found[a.percept])))
             if a.percept in found
             else a
+            for a in out
+        ]
+
+    def _healed(
+        self,
+        out: list[Assignment],
+        scored: list[tuple[NDArray[np.intp], NDArray[np.int32], NDArray[np.float64]]],
+        t: float,
+        stats: MatchStats,
+    ) -> list[Assignment]:
+        get = self.anchors.get
+        born: dict[int, float] = {}  # percept -> creation time of its young anchor
+        for a in out:
+            anchor = get(a.symbol) if a.symbol is not None else None
+            if anchor is not None and t - anchor.created <= self.config.heal_window_s:
+                born[a.percept] = anchor.created
+        if not born:
+            return out
+        own = {a.percept: self.index.slot(a.symbol) for a in out if a.symbol is not None}
+
+        def last_seen(slots: list[int]) -> list[float]:
+            return [
+                x.last_seen if (x := get(sym)) is not None else math.inf
+                for sym in self.index.symbols(slots)
+            ]
+
+        found = heals(scored, own, born, last_seen, self.config)
+        if not found:
+            return out
+        stats.healed = len(found)
+        older = dict(zip(found, self.index.symbols(list(found.values())), strict=True))
+        return [
+            replace(a, symbol=older[a.percept], absorbs=a.symbol) if a.percept in older else a
             for a in out
         ]
 
@@ -384,101 +437,6 @@ class FrameMatcher:
                 chosen[i] = Assignment(i, sym, score, level)
             break
         return [chosen.get(i) or Assignment(i, None) for i in range(n)]
-
-
-# Colour, size and f-sum columns of FEATURES: what the sensor measures. Not the class: an
-# anchor named after a wrong first CNN guess shares little of a percept's top-k (class
-# similarity 0.05 for a bottle seen as a soap dispenser), and with it in the minimum a
-# swapped object came back to its own anchor 91.8% of the time, without it 97.7% (tune
-# split, docs/matching.md).
-_APPEARANCE: Final = (1, 3, 5)
-_TIME: Final = 4  # the time column of FEATURES (Eq 4.5)
-
-
-def _by_appearance(
-    has_match: NDArray[np.bool_],
-    rejected: list[tuple[NDArray[np.intp], NDArray[np.int32], NDArray[np.float64]]],
-    cfg: MatchConfig,
-) -> tuple[NDArray[np.intp], NDArray[np.int32]] | None:
-    """The (percept, slot) pairs re-acquired by appearance alone (``MatchConfig``), among
-    the pairs the model refused; ``None`` when there are none."""
-    p = np.concatenate([r[0] for r in rejected])
-    slots = np.concatenate([r[1] for r in rejected])
-    X = np.concatenate([r[2] for r in rejected])
-    unmatched = ~has_match[p]
-    if not unmatched.any():
-        return None
-    p, slots, X = p[unmatched], slots[unmatched], X[unmatched]
-    looks = X[:, _APPEARANCE].min(axis=1)
-
-    # Eq 4.5 of the thresholds, Eq 4.3 e^(-d): Δt in [stale_s, window], d <= radius
-    def time_sim(dt: float) -> float:
-        return time_similarity(0.0, dt, cfg.time_scale_s)
-
-    stale = (X[:, 4] <= time_sim(cfg.stale_s)) & (X[:, 4] >= time_sim(cfg.appearance_window_s))
-    stale &= X[:, 2] >= math.exp(-cfg.appearance_radius_m)
-    out_p: list[int] = []
-    out_s: list[int] = []
-    for i in np.unique(p).tolist():
-        mine = np.flatnonzero(p == i)
-        order = mine[np.argsort(-looks[mine], kind="stable")]
-        best = order[0]
-        second = looks[order[1]] if len(order) > 1 else 0.0
-        if (
-            stale[best]
-            and looks[best] >= cfg.appearance_min
-            and looks[best] - second >= cfg.appearance_margin
-        ):
-            out_p.append(i)
-            out_s.append(int(slots[best]))
-    if not out_p:
-        return None
-    return np.asarray(out_p, dtype=np.intp), np.asarray(out_s, dtype=np.int32)
-
-
-def _alternatives(
-    n: int,
-    scored: list[tuple[NDArray[np.intp], NDArray[np.int32], NDArray[np.float64]]],
-    chosen: Mapping[int, int],
-    cfg: MatchConfig,
-) -> dict[int, list[int]]:
-    """The anchors (slots) each percept may just as well be, where continuity is broken.
-
-    Position and time settle a percept that re-acquires an anchor seen a frame ago. They
-    settle nothing when the anchor was unseen for ``stale_s`` or more, or when the percept
-    is new: then any other candidate that looks as alike as the best one (colour, size and
-    f-sum all at least ``appearance_min``, within ``appearance_margin`` of the best) is an
-    alternative. For an acquisition, only anchors that left the view and that no other
-    percept of the frame re-acquires count (a twin put down beside its look-alike in view is
-    new for sure); for a re-acquisition after an absence, any look-alike does.
-    """
-    p = np.concatenate([b[0] for b in scored])
-    slots = np.concatenate([b[1] for b in scored]).astype(np.int64)
-    X = np.concatenate([b[2] for b in scored])
-    stale_time = time_similarity(0.0, cfg.stale_s, cfg.time_scale_s)  # Eq 4.5
-    stale = X[:, _TIME] <= stale_time
-    own = np.full(n, -1, dtype=np.int64)
-    for i, slot in chosen.items():
-        own[i] = slot
-    mine = slots == own[p]  # the pair of the percept's own decision
-    # Vectorised over all pairs: a frame pays a few numpy calls, not a loop per percept.
-    acquired = own[p] < 0
-    back = np.zeros(n, dtype=bool)
-    back[p[mine & stale]] = True  # re-acquired after an absence
-    if not (acquired.any() or back.any()):
-        return {}
-    looks = X[:, _APPEARANCE].min(axis=1)
-    alike = looks >= cfg.appearance_min
-    free = ~np.isin(slots, own[own >= 0])
-    eligible = np.where(acquired, stale & alike & free, back[p] & ~mine & alike)
-    best = np.zeros(n)
-    np.maximum.at(best, p[acquired & eligible], looks[acquired & eligible])
-    best[p[mine]] = np.where(back[p[mine]], looks[mine], best[p[mine]])
-    near = eligible & (looks >= best[p] - cfg.appearance_margin)
-    out: dict[int, list[int]] = {}
-    for i, slot in zip(p[near].tolist(), slots[near].tolist(), strict=True):
-        out.setdefault(i, []).append(slot)
-    return {i: sorted(set(v)) for i, v in out.items()}
 
 
 def _best_pairs(

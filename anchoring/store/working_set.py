@@ -487,7 +487,14 @@ class WorkingSet:
             InvalidAnchorError: ``keep`` is among ``absorbed``.
             StoreUnavailableError: the database is unreachable.
         """
-        result: list[Anchor] = []
+        return _stored(await self.merge_changes(keep, absorbed))
+
+    async def merge_changes(self, keep: str, absorbed: Sequence[str]) -> list[AnchorChange]:
+        """:meth:`merge`, returning the commit's changes (the keeper's update first).
+
+        Raises:
+            As :meth:`merge`.
+        """
 
         def build() -> WriteBatch:
             keeper = self.index.get(keep)
@@ -514,13 +521,12 @@ class WorkingSet:
                 created=min([keeper.created, *(o.created for o in others)]),
                 last_seen=max([keeper.last_seen, *(o.last_seen for o in others)]),
             )
-            result[:] = [new]
             batch = WriteBatch().update(new)
             for other in others:
                 batch.delete(other.symbol, merged_into=new.symbol)
             return batch
 
-        return _stored(await self.transact(build))
+        return await self.transact(build)
 
     async def set_hypernyms(self, synset: str, hypernyms: Sequence[str]) -> int:
         """Set the hypernym-path field of every anchor of ``synset``; return how many changed.

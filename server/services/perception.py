@@ -237,9 +237,9 @@ class PerceptionService:
 
     async def recent_frames(self, args: Mapping[str, Any]) -> dict[str, Any]:
         """``{after?, partition?, limit?}`` → ``{frames: [{stamp, partition, outcomes:
-        [{percept, symbol, action, alternatives}], tracked, lost}], kept}``: the outcome of
-        each percept (``alternatives``: the anchors an ambiguous one may just as well be)
-        of the frames this process anchored, oldest first, after the stamp ``after``
+        [{percept, symbol, action, alternatives, absorbed}], tracked, lost}], kept}``: the
+        outcome of each percept (``alternatives``: the anchors an ambiguous one may just as
+        well be; ``absorbed``: the young anchor merged into ``symbol``, or null) of the frames this process anchored, oldest first, after the stamp ``after``
         (seconds), of the last :data:`FRAMES_KEPT`.
 
         Raises:
@@ -263,6 +263,7 @@ class PerceptionService:
                             "symbol": o.symbol,
                             "action": o.action.value,
                             "alternatives": list(o.alternatives),
+                            "absorbed": o.absorbed,
                         }
                         for o in report.outcomes
                     ],
