@@ -239,8 +239,9 @@ class PerceptionService:
         """``{after?, partition?, limit?}`` → ``{frames: [{stamp, partition, outcomes:
         [{percept, symbol, action, alternatives, absorbed}], tracked, lost}], kept}``: the
         outcome of each percept (``alternatives``: the anchors an ambiguous one may just as
-        well be; ``absorbed``: the young anchor merged into ``symbol``, or null) of the frames this process anchored, oldest first, after the stamp ``after``
-        (seconds), of the last :data:`FRAMES_KEPT`.
+        well be; ``absorbed``: the young anchor merged into ``symbol``, or null) of the
+        frames this process anchored, oldest first, after the stamp ``after`` (seconds), of
+        the last :data:`FRAMES_KEPT`.
 
         Raises:
             InvalidArguments: unknown or mistyped arguments.
