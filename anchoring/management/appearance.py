@@ -15,7 +15,7 @@ Pure functions over the similarity vectors (Eqs 4.1-4.6, columns of
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Iterator, Mapping
 from typing import TYPE_CHECKING, Final
 
 import numpy as np
@@ -34,6 +34,20 @@ if TYPE_CHECKING:
 _APPEARANCE: Final = (1, 3, 5)
 _TIME: Final = 4  # the time column of FEATURES (Eq 4.5)
 _COLOR: Final = 1  # the colour column (Eq 4.2)
+
+
+def _clear_best(
+    p: NDArray[np.intp], looks: NDArray[np.float64], cfg: MatchConfig
+) -> Iterator[tuple[int, int]]:
+    """Per percept of ``p``, its best-looking pair, where it looks alike enough
+    (``appearance_min``) and beats the next by ``appearance_margin``: ``(percept, pair)``."""
+    for i in np.unique(p).tolist():
+        mine = np.flatnonzero(p == i)
+        order = mine[np.argsort(-looks[mine], kind="stable")]
+        best = int(order[0])
+        second = looks[order[1]] if len(order) > 1 else 0.0
+        if looks[best] >= cfg.appearance_min and looks[best] - second >= cfg.appearance_margin:
+            yield i, best
 
 
 def by_appearance(
@@ -60,16 +74,8 @@ def by_appearance(
     stale &= X[:, 2] >= math.exp(-cfg.appearance_radius_m)
     out_p: list[int] = []
     out_s: list[int] = []
-    for i in np.unique(p).tolist():
-        mine = np.flatnonzero(p == i)
-        order = mine[np.argsort(-looks[mine], kind="stable")]
-        best = order[0]
-        second = looks[order[1]] if len(order) > 1 else 0.0
-        if (
-            stale[best]
-            and looks[best] >= cfg.appearance_min
-            and looks[best] - second >= cfg.appearance_margin
-        ):
+    for i, best in _clear_best(p, looks, cfg):
+        if stale[best]:
             out_p.append(i)
             out_s.append(int(slots[best]))
     if not out_p:
@@ -162,16 +168,8 @@ def heals(
     qualify = (seen < t0) & (t0 - seen <= cfg.appearance_window_s)
     p, slots, looks, color = p[qualify], slots[qualify], looks[qualify], X[qualify, _COLOR]
     best: dict[int, tuple[float, int]] = {}  # older slot -> (looks, percept)
-    for i in np.unique(p).tolist():
-        mine = np.flatnonzero(p == i)
-        order = mine[np.argsort(-looks[mine], kind="stable")]
-        first = order[0]
-        second = looks[order[1]] if len(order) > 1 else 0.0
-        if (
-            looks[first] >= cfg.appearance_min
-            and looks[first] - second >= cfg.appearance_margin
-            and color[first] >= cfg.heal_color_min
-        ):
+    for i, first in _clear_best(p, looks, cfg):
+        if color[first] >= cfg.heal_color_min:
             slot = int(slots[first])
             if slot not in best or looks[first] > best[slot][0]:
                 best[slot] = (float(looks[first]), i)
