@@ -157,12 +157,14 @@ def heals(
     X = np.concatenate([b[2] for b in scored])
     taken = np.fromiter(own.values(), np.int64, len(own))
     young = np.fromiter(born, np.int64, len(born))
+    looks = X[:, _APPEARANCE].min(axis=1)
     keep = np.isin(p, young) & ~np.isin(slots, taken)
     keep &= X[:, 2] >= math.exp(-cfg.appearance_radius_m)  # Eq 4.3 e^(-d)
-    if not keep.any():
-        return {}
-    p, slots, X = p[keep], slots[keep], X[keep]
-    looks = X[:, _APPEARANCE].min(axis=1)
+    # a pair looking less alike than this can neither win nor spoil a win by the margin
+    keep &= looks >= cfg.appearance_min - cfg.appearance_margin
+    if not (keep & (looks >= cfg.appearance_min) & (X[:, _COLOR] >= cfg.heal_color_min)).any():
+        return {}  # the common case: nothing a young anchor could be (no Python below)
+    p, slots, X, looks = p[keep], slots[keep], X[keep], looks[keep]
     seen = np.asarray(last_seen(slots.tolist()), dtype=np.float64)
     t0 = np.array([born[i] for i in p.tolist()])
     qualify = (seen < t0) & (t0 - seen <= cfg.appearance_window_s)
