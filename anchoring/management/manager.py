@@ -164,6 +164,10 @@ class AnchorManager:
 
     # -- grounding of percepts without symbols -------------------------------------------------
 
+    def predicates(self, p: PerceptAttributes) -> tuple[str, str]:
+        """The colour and size predicates of a percept, as the pre-filter looks it up."""
+        return self._color(p), self._size(p)
+
     def _color(self, p: PerceptAttributes) -> str:
         if p.color is not None:
             return p.color.value

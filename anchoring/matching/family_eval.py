@@ -4,7 +4,7 @@
 
     anchor-eval families [--split train|tune|test] [--runs N] [--seed S] [--families a,b]
                          [--no-tracker] [--model FILE] [--jobs J] [--cache DIR | --no-cache]
-                         [--out DIR] [--no-plot] [--json] [--quiet]
+                         [--why] [--out DIR] [--no-plot] [--json] [--quiet]
 
 Each family of the split (:mod:`anchoring.sim.scenarios.splits`; default ``test``) is
 rendered and perceived ``--runs`` times (seeds from the split's first, or ``S``), written as
@@ -12,13 +12,16 @@ the lines of a recording and read back, then anchored exactly as ``anchor-replay
 anchors a recording (the shipped model and the tracker, a fresh anchor space per run) and
 scored by :mod:`anchoring.replay.scoring`: acquire and re-acquire accuracy, their confusion,
 identity switches and IDF1, per family. Writes ``families-SPLIT.json``, ``.md`` and ``.png``
-(accuracy by family) to ``--out`` (default ``var/eval``).
+(accuracy by family) to ``--out`` (default ``var/eval``). With ``--why``, each object's
+first wrong decision is blamed on the pre-filter or the model
+(:mod:`anchoring.matching.attribution`), and the table of causes is added.
 """
 
 from __future__ import annotations
 
 import argparse
 import asyncio
+import dataclasses
 import json
 import sys
 from collections.abc import Callable, Iterator, Sequence
@@ -27,6 +30,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Final
 
+from anchoring.matching.attribution import FirstError, blame_table
 from anchoring.replay.recording import RecordedFrame, frame_line, parse_line
 from anchoring.replay.scoring import ALL, FamilyScores, score, scores_table
 from anchoring.sim.scenarios.families import AMBIGUOUS, BUILDERS
@@ -48,6 +52,7 @@ class FamilyRun:
     model: Path | None = None
     cache: Path | None = None
     jobs: int = 1
+    why: bool = False
 
 
 def plan(
@@ -80,14 +85,18 @@ def _recorded(name: str, seed: int, frames: Sequence[ScenarioFrame]) -> Iterator
         yield parse_line(json.dumps(line), f.index + 1)
 
 
-def evaluate(run: FamilyRun, *, progress: bool = True) -> dict[str, FamilyScores]:
-    """Perceive, anchor and score every run of ``run``; scores per family and :data:`ALL`.
+def evaluate(
+    run: FamilyRun, *, progress: bool = True
+) -> tuple[dict[str, FamilyScores], list[FirstError] | None]:
+    """Perceive, anchor and score every run of ``run``; scores per family and :data:`ALL`,
+    and with ``run.why`` each object's first wrong decision.
 
     Raises:
         MatchModelError: the model cannot be loaded.
     """
     from tqdm import tqdm
 
+    from anchoring.matching.attribution import replay_attributed
     from anchoring.replay.cli import replay_local
     from anchoring.tracking.cli import perceived_run
 
@@ -109,12 +118,20 @@ def evaluate(run: FamilyRun, *, progress: bool = True) -> dict[str, FamilyScores
         bar.close()
         if pool is not None:
             pool.shutdown(cancel_futures=True)
+    if run.why:
+        outcomes, errors = asyncio.run(
+            replay_attributed(recorded, tracker=run.tracker, model_path=run.model)
+        )
+        return score(recorded, outcomes), errors
     outcomes = asyncio.run(replay_local(recorded, tracker=run.tracker, model_path=run.model))
-    return score(recorded, outcomes)
+    return score(recorded, outcomes), None
 
 
-def summary(run: FamilyRun, scores: dict[str, FamilyScores]) -> dict[str, Any]:
+def summary(
+    run: FamilyRun, scores: dict[str, FamilyScores], errors: Sequence[FirstError] | None = None
+) -> dict[str, Any]:
     """Every number, with the split and the targets it is checked against."""
+    why = {"first_errors": [dataclasses.asdict(e) for e in errors]} if errors is not None else {}
     return {
         "split": str(run.split),
         "runs_per_family": run.runs,
@@ -124,15 +141,23 @@ def summary(run: FamilyRun, scores: dict[str, FamilyScores]) -> dict[str, Any]:
         "ambiguous": sorted(AMBIGUOUS & set(run.families)),
         "target": TARGET,
         "families": {k: v.as_dict() for k, v in scores.items()},
+        **why,
     }
 
 
-def markdown(run: FamilyRun, scores: dict[str, FamilyScores]) -> str:
+def markdown(
+    run: FamilyRun, scores: dict[str, FamilyScores], errors: Sequence[FirstError] | None = None
+) -> str:
     ambiguous = ", ".join(sorted(AMBIGUOUS & set(run.families))) or "none"
+    why = (
+        f"\nWhy (each object's first wrong decision):\n\n{blame_table(errors)}\n"
+        if errors is not None
+        else ""
+    )
     return (
         f"{run.split} split: {run.runs} runs per family, seeds {run.start}-"
         f"{run.start + run.runs - 1}, {'with' if run.tracker else 'without'} the tracker; "
-        f"ambiguous (no target): {ambiguous}\n\n{scores_table(scores)}\n"
+        f"ambiguous (no target): {ambiguous}\n\n{scores_table(scores)}\n{why}"
     )
 
 
@@ -190,6 +215,9 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--jobs", type=int, default=1, help="processes perceiving runs")
     parser.add_argument("--cache", type=Path, help="frame cache (default var/cache/scenarios)")
     parser.add_argument("--no-cache", action="store_true")
+    parser.add_argument(
+        "--why", action="store_true", help="blame first wrong decisions: pre-filter or model"
+    )
     parser.add_argument("--out", type=Path, default=var_dir() / "eval")
     parser.add_argument("--no-plot", action="store_true")
     parser.add_argument("--json", action="store_true", help="print every number as JSON")
@@ -200,21 +228,23 @@ def main(argv: list[str] | None = None) -> int:
         run = plan(
             args.split, args.runs, names=args.families, start=args.seed,
             tracker=not args.no_tracker, model=args.model, cache=cache, jobs=max(1, args.jobs),
+            why=args.why,
         )  # fmt: skip
     except (SplitError, KeyError) as exc:
         print(f"anchor-eval families: {exc.args[0]}", file=sys.stderr)
         return 2
     try:
-        scores = evaluate(run, progress=not args.quiet)
+        scores, errors = evaluate(run, progress=not args.quiet)
     except AnchoringError as exc:
         print(f"anchor-eval families: {exc}", file=sys.stderr)
         return 1
     args.out.mkdir(parents=True, exist_ok=True)
-    doc = summary(run, scores)
+    doc = summary(run, scores, errors)
+    text = markdown(run, scores, errors)
     stem = args.out / f"families-{run.split}"
     stem.with_suffix(".json").write_text(json.dumps(doc, indent=1))
-    stem.with_suffix(".md").write_text(markdown(run, scores))
+    stem.with_suffix(".md").write_text(text)
     if not args.no_plot:
         plot(stem.with_suffix(".png"), run, scores)
-    print(json.dumps(doc, indent=1) if args.json else markdown(run, scores))
+    print(json.dumps(doc, indent=1) if args.json else text)
     return 0

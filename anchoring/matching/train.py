@@ -281,7 +281,7 @@ def _tune(
 
     model.save(path)
     run = plan(Split.TUNE, runs, names=names, model=path, cache=cache, jobs=jobs)
-    scores = evaluate(run, progress=progress)
+    scores, _ = evaluate(run, progress=progress)
     clear = [s.idf1 for name, s in scores.items() if name in run.families and name not in AMBIGUOUS]
     return summary(run, scores), clear
 
