@@ -17,6 +17,7 @@ got): the blamed errors are the first of those it counts as ``merged``, ``split`
 
 from __future__ import annotations
 
+import dataclasses
 import time
 from collections import Counter
 from collections.abc import Sequence
@@ -56,6 +57,7 @@ class FirstError:
     kind: ErrorKind
     blame: Blame
     oversegmented: bool  # the object was more than one percept in that frame
+    recovered: bool = False  # a later sighting got the object's anchor back (healed)
 
 
 def proposes(manager: AnchorManager, percept: PerceptAttributes, symbol: str) -> bool:
@@ -86,6 +88,7 @@ async def replay_attributed(
     anchor_of: dict[tuple[str, int], str] = {}  # object → the anchor its first sighting got
     owner: dict[tuple[str, str], tuple[str, int]] = {}  # (run, symbol) → first object
     erred: set[tuple[str, int]] = set()
+    recovered: set[tuple[str, int]] = set()
     errors: list[FirstError] = []
     out: list[list[Outcome] | None] = []
     for frame in frames:
@@ -116,13 +119,18 @@ async def replay_attributed(
             first_sighting = obj not in anchor_of
             expected = anchor_of.setdefault(obj, o.symbol)
             kind = _kind(o, expected, first_sighting=first_sighting, owned=owned)
+            if kind is None and obj in erred:
+                recovered.add(obj)
             if kind is None or obj in erred:
                 continue
             erred.add(obj)
             blame = Blame.PREFILTER if proposed.get(o.percept) is False else Blame.MODEL
             family, split = frame.family or "-", counts[obj_id] > 1
             errors.append(FirstError(family, frame.run, frame.line, obj_id, kind, blame, split))
-    return out, errors
+    return out, [
+        dataclasses.replace(e, recovered=True) if (e.run, e.truth) in recovered else e
+        for e in errors
+    ]
 
 
 def _kind(o: Outcome, expected: str, *, first_sighting: bool, owned: bool) -> ErrorKind | None:
@@ -140,8 +148,8 @@ def blame_table(errors: Sequence[FirstError]) -> str:
     families = sorted({e.family for e in errors})
     lines = [
         "| family | first wrong decisions | the model refused or took another | the pre-filter "
-        "never proposed it | merged / split / other | over-segmented |",
-        "|---|---:|---:|---:|---|---:|",
+        "never proposed it | merged / split / other | over-segmented | got its anchor back |",
+        "|---|---:|---:|---:|---|---:|---:|",
     ]
     for family in [*families, ALL]:
         mine = [e for e in errors if family in (ALL, e.family)]
@@ -150,6 +158,6 @@ def blame_table(errors: Sequence[FirstError]) -> str:
             f"| {family} | {len(mine)} | {sum(e.blame is Blame.MODEL for e in mine)} | "
             f"{sum(e.blame is Blame.PREFILTER for e in mine)} | "
             f"{kinds[ErrorKind.MERGED]} / {kinds[ErrorKind.SPLIT]} / {kinds[ErrorKind.OTHER]} | "
-            f"{sum(e.oversegmented for e in mine)} |"
+            f"{sum(e.oversegmented for e in mine)} | {sum(e.recovered for e in mine)} |"
         )
     return "\n".join(lines)

@@ -62,13 +62,18 @@ UNPROPOSABLE = make_percept(
             [(ErrorKind.SPLIT, Blame.PREFILTER, False)],
             id="only the first wrong decision is blamed",
         ),
+        pytest.param(
+            [(0.0, [(MUG, 1)]), (5.0, [(UNPROPOSABLE, 1)]), (5.5, [(MUG, 1)])],
+            [(ErrorKind.SPLIT, Blame.PREFILTER, True)],
+            id="seen as it was again: its anchor is back",
+        ),
     ],
 )
 def test_each_first_error_is_blamed(
     frames: Frames,
     expected: list[tuple[ErrorKind, Blame, bool]],
 ) -> None:
-    assert [(e.kind, e.blame, e.oversegmented) for e in _blame(frames)] == expected
+    assert [(e.kind, e.blame, e.recovered) for e in _blame(frames)] == expected
 
 
 def test_asking_why_changes_no_decision() -> None:
