@@ -57,7 +57,7 @@ class FirstError:
     kind: ErrorKind
     blame: Blame
     oversegmented: bool  # the object was more than one percept in that frame
-    recovered: bool = False  # a later sighting got the object's anchor back (healed)
+    recovered: bool = False  # split / other: a later sighting got the object's anchor back
 
 
 def proposes(manager: AnchorManager, percept: PerceptAttributes, symbol: str) -> bool:
@@ -128,7 +128,10 @@ async def replay_attributed(
             family, split = frame.family or "-", counts[obj_id] > 1
             errors.append(FirstError(family, frame.run, frame.line, obj_id, kind, blame, split))
     return out, [
-        dataclasses.replace(e, recovered=True) if (e.run, e.truth) in recovered else e
+        # a merged object "recovers" nothing: its anchor was another's from the start
+        dataclasses.replace(e, recovered=True)
+        if (e.run, e.truth) in recovered and e.kind is not ErrorKind.MERGED
+        else e
         for e in errors
     ]
 

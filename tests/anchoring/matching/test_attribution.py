@@ -58,6 +58,11 @@ UNPROPOSABLE = make_percept(
             id="another object exactly where the first was: taken for it",
         ),
         pytest.param(
+            [(0.0, [(MUG, 1)]), (5.0, [(MUG, 2)]), (5.5, [(MUG, 2)])],
+            [(ErrorKind.MERGED, Blame.MODEL, False)],
+            id="a merged object following the anchor it took recovers nothing",
+        ),
+        pytest.param(
             [(0.0, [(MUG, 1)]), (5.0, [(UNPROPOSABLE, 1)]), (5.5, [(UNPROPOSABLE, 1)])],
             [(ErrorKind.SPLIT, Blame.PREFILTER, False)],
             id="only the first wrong decision is blamed",
