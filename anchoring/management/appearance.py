@@ -155,11 +155,20 @@ def heals(
     p = np.concatenate([b[0] for b in scored])
     slots = np.concatenate([b[1] for b in scored]).astype(np.int64)
     X = np.concatenate([b[2] for b in scored])
-    taken = np.fromiter(own.values(), np.int64, len(own))
-    young = np.fromiter(born, np.int64, len(born))
+    # Eq 4.5: an older anchor was seen at most appearance_window_s before a young anchor
+    # that is at most heal_window_s old; Eq 4.3 e^(-d): d <= radius
+    recent = time_similarity(0.0, cfg.appearance_window_s + cfg.heal_window_s, cfg.time_scale_s)
+    keep = (X[:, _TIME] >= recent) & (X[:, 2] >= math.exp(-cfg.appearance_radius_m))
+    if not keep.any():
+        return {}
     looks = X[:, _APPEARANCE].min(axis=1)
-    keep = np.isin(p, young) & ~np.isin(slots, taken)
-    keep &= X[:, 2] >= math.exp(-cfg.appearance_radius_m)  # Eq 4.3 e^(-d)
+    # membership by a mask and a sorted search: np.isin's set-up costs more than these
+    # few hundred pairs (heals runs in every frame with a young anchor)
+    is_young = np.zeros(int(p.max()) + 1, np.bool_)
+    is_young[[i for i in born if i < len(is_young)]] = True
+    taken = np.sort(np.fromiter(own.values(), np.int64, len(own)))
+    at = np.minimum(np.searchsorted(taken, slots), max(len(taken) - 1, 0))
+    keep &= is_young[p] & ~(taken[at] == slots if len(taken) else np.zeros(len(p), np.bool_))
     # a pair looking less alike than this can neither win nor spoil a win by the margin
     keep &= looks >= cfg.appearance_min - cfg.appearance_margin
     if not (keep & (looks >= cfg.appearance_min) & (X[:, _COLOR] >= cfg.heal_color_min)).any():
