@@ -96,13 +96,15 @@ def _pump(server: RunningServer) -> None:
     server.ready.set()  # the process ended: wake the waiter, which checks the exit code
 
 
-def launch_server(mongo_uri: str, database: str, **env: str) -> RunningServer:
-    """Start ``anchor-server run`` and wait until it serves.
+def launch_server(
+    mongo_uri: str, database: str, *, port: int | None = None, **env: str
+) -> RunningServer:
+    """Start ``anchor-server run`` (on ``port``, default a free one) and wait until it serves.
 
     Raises:
         RuntimeError: the server exited or did not become ready within two minutes.
     """
-    port = free_port()
+    port = port if port is not None else free_port()
     environment = {
         **os.environ,
         "MONGODB_URI": mongo_uri,

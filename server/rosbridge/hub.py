@@ -419,12 +419,17 @@ class Hub:
         caller = relay.caller
         if caller is None or caller.closed:
             return
-        if not response.result:
-            values = response.values
+        values = response.values
+        # rosbridge_server (ROS 1 and ROS 2) never reads a provider's `result`: it fills the
+        # service's response from `values`. roslibpy relies on it (the return value of an
+        # `advertise` handler becomes the flag, and its own add-two-ints test returns False
+        # and expects the sum). So object values always succeed; a provider fails a call by
+        # `result: false` with `values` an error text (or with no values).
+        if not response.result and not isinstance(values, dict):
             text = values if isinstance(values, str) and values else "service call failed"
             caller.fail_call(relay.request, ServiceFailedError(text))
             return
-        values = response.values if response.values is not None else {}
+        values = values if values is not None else {}
         if not isinstance(values, dict):
             caller.fail_call(
                 relay.request, ServiceFailedError("the service provider returned non-object values")

@@ -77,7 +77,8 @@ def scenario_provide(host: str, port: int) -> dict[str, Any]:
         return True
 
     def refuse(request: dict[str, Any], response: dict[str, Any]) -> bool:
-        return False
+        response["sum"] = request["a"] + request["b"]
+        return False  # as in roslibpy's own test: rosbridge_server passes the sum on anyway
 
     roslibpy.Service(provider, "/py/add", "test/AddTwoInts").advertise(add)
     roslibpy.Service(provider, "/py/refuse", "test/AddTwoInts").advertise(refuse)
@@ -87,7 +88,7 @@ def scenario_provide(host: str, port: int) -> dict[str, Any]:
         "services": caller.get_services(),
         "service_type": caller.get_service_type("/py/add"),
         "relayed": call(caller, "/py/add", {"a": 4, "b": 5}),
-        "refused": call_error(caller, "/py/refuse", {"a": 1, "b": 1}),
+        "refused": call(caller, "/py/refuse", {"a": 1, "b": 1}),
         "provider_saw": seen,
     }
     caller.close()

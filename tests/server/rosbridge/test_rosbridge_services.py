@@ -179,6 +179,9 @@ def provider_of(connect: Connect, name: str = "/rel/svc") -> Any:
         ({"result": True}, {}, True),
         ({"values": "provider said no", "result": False}, "provider said no", False),
         ({"result": False}, "service call failed", False),
+        # as rosbridge_server: the provider's flag is not read when it gives object values
+        ({"values": {"sum": 2}, "result": False}, {"sum": 2}, True),
+        ({"values": {}, "result": False}, {}, True),
         (
             {"values": [1, 2], "result": True},
             "the service provider returned non-object values",
