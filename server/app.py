@@ -24,6 +24,7 @@ from tqdm import tqdm
 from anchoring.errors import StoreUnavailableError
 from anchoring.sim.grocery import generate_anchors
 from anchoring.store import AnchorStore, StoreConfig
+from anchoring.store.supervisor import SupervisorStats
 from server.errors import install_handlers, wire_text
 from server.feed import AnchorFeed
 from server.metrics import Metrics
@@ -84,8 +85,10 @@ def create_app(
     mongodb_uri: str,
     plugins: list[Plugin] | None = None,
     startup_wait_s: float = 60.0,
+    database_stats: SupervisorStats | None = None,
 ) -> FastAPI:
-    """The server application for the MongoDB at ``mongodb_uri``."""
+    """The server application for the MongoDB at ``mongodb_uri`` (``database_stats``: the
+    counters of the embedded database's supervisor, for ``/metrics``)."""
     store = AnchorStore(
         StoreConfig(
             mongodb_uri,
@@ -98,7 +101,9 @@ def create_app(
     )
     hub = Hub(settings.rosbridge_config(), error_mapper=wire_text)
     summaries = SummaryCache()
-    runtime = Runtime(store=store, hub=hub, summaries=summaries, metrics=Metrics(hub, store))
+    runtime = Runtime(
+        store=store, hub=hub, summaries=summaries, metrics=Metrics(hub, store, database_stats)
+    )
     AnchoringServices(store, summaries, runtime.lemmas_of).register(hub)
     AnchorFeed(hub, summaries).attach(store)
 

@@ -19,6 +19,7 @@ import uvicorn
 
 from anchoring.errors import DatabaseServerError
 from anchoring.store.embedded import EmbeddedFerretDB, var_dir
+from anchoring.store.supervisor import Supervisor, SupervisorStats
 from server.app import create_app
 from server.plugins import default_plugins
 from server.settings import Settings, SettingsError
@@ -27,10 +28,11 @@ log = logging.getLogger("server")
 
 
 @contextlib.contextmanager
-def database(settings: Settings) -> Iterator[str]:
-    """Yield the MongoDB URI to use, starting the embedded FerretDB if none is configured."""
+def database(settings: Settings) -> Iterator[tuple[str, SupervisorStats | None]]:
+    """Yield the MongoDB URI to use, starting the embedded FerretDB (and its supervisor, which
+    restarts it if it dies) if none is configured; and the supervisor's counters."""
     if settings.mongodb_uri:
-        yield settings.mongodb_uri
+        yield settings.mongodb_uri, None
         return
     data_dir = var_dir() / "ferretdb" / "data"
     server = EmbeddedFerretDB(
@@ -40,8 +42,8 @@ def database(settings: Settings) -> Iterator[str]:
         f"starting the embedded FerretDB on port {settings.db_port} (data in {data_dir})",
         file=sys.stderr,
     )
-    with server:
-        yield server.uri
+    with server, Supervisor(server) as supervisor:
+        yield server.uri, supervisor.stats
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -69,8 +71,10 @@ def main(argv: list[str] | None = None) -> int:
     )
     os.environ.setdefault("NLTK_DATA", str(var_dir() / "nltk_data"))
     try:
-        with database(settings) as uri:
-            app = create_app(settings, mongodb_uri=uri, plugins=default_plugins())
+        with database(settings) as (uri, supervised):
+            app = create_app(
+                settings, mongodb_uri=uri, plugins=default_plugins(), database_stats=supervised
+            )
             uvicorn.run(
                 app,
                 host=settings.host,

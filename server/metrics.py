@@ -11,13 +11,15 @@ from prometheus_client.registry import Collector
 
 if TYPE_CHECKING:
     from anchoring.store import AnchorStore
+    from anchoring.store.supervisor import SupervisorStats
     from server.rosbridge.hub import Hub
 
 
 class _Collector(Collector):
-    def __init__(self, hub: Hub, store: AnchorStore) -> None:
+    def __init__(self, hub: Hub, store: AnchorStore, database: SupervisorStats | None) -> None:
         self.hub = hub
         self.store = store
+        self.database = database
 
     def collect(self) -> Iterator[Metric]:
         stats, commits, store = self.hub.stats, self.store.stats, self.store
@@ -70,12 +72,33 @@ class _Collector(Collector):
             ),
         ):
             yield CounterMetricFamily(name, doc, value=value)
+        db = self.database
+        if db is not None:  # the embedded database, under its supervisor
+            yield GaugeMetricFamily(
+                "anchor_database_up", "1 while the embedded database runs", value=int(db.up)
+            )
+            for name, doc, count in (
+                ("anchor_database_exits", "Times the embedded database exited", db.exits),
+                ("anchor_database_restarts", "Restarts of the embedded database", db.restarts),
+                (
+                    "anchor_database_failed_starts",
+                    "Restart attempts of the embedded database that failed",
+                    db.failed_starts,
+                ),
+            ):
+                yield CounterMetricFamily(name, doc, value=count)
 
 
 class Metrics:
-    def __init__(self, hub: Hub, store: AnchorStore) -> None:
+    def __init__(
+        self, hub: Hub, store: AnchorStore, database: SupervisorStats | None = None
+    ) -> None:
         self.registry = CollectorRegistry()
-        self.registry.register(_Collector(hub, store))
+        self.registry.register(_Collector(hub, store, database))
+
+    def add(self, collector: Collector) -> None:
+        """Also collect from ``collector`` (a plugin's own counters)."""
+        self.registry.register(collector)
 
     def render(self) -> str:
         return generate_latest(self.registry).decode()

@@ -65,6 +65,7 @@ class RunningServer:
     mongo_uri: str
     log: list[str] = field(default_factory=list)
     ready: threading.Event = field(default_factory=threading.Event)
+    logged: threading.Condition = field(default_factory=threading.Condition)
 
     @property
     def http(self) -> str:
@@ -76,6 +77,24 @@ class RunningServer:
 
     def log_text(self) -> str:
         return "\n".join(self.log)
+
+    def wait_for_log(self, text: str, *, after: int = 0, timeout: float = 60) -> int:
+        """Block until a line from number ``after`` on contains ``text``; its number.
+
+        Raises:
+            AssertionError: no such line within ``timeout`` seconds.
+        """
+
+        def found() -> int | None:
+            return next((i for i in range(after, len(self.log)) if text in self.log[i]), None)
+
+        with self.logged:
+            assert self.logged.wait_for(lambda: found() is not None, timeout), (
+                f"{text!r} not logged within {timeout} s:\n{self.log_text()[-3000:]}"
+            )
+            line = found()
+        assert line is not None
+        return line
 
     def stop(self) -> None:
         if self.process.poll() is None:
@@ -90,24 +109,29 @@ class RunningServer:
 def _pump(server: RunningServer) -> None:
     assert server.process.stdout is not None
     for line in server.process.stdout:
-        server.log.append(line.rstrip("\n"))
+        with server.logged:
+            server.log.append(line.rstrip("\n"))
+            server.logged.notify_all()
         if "Uvicorn running on" in line:
             server.ready.set()
     server.ready.set()  # the process ended: wake the waiter, which checks the exit code
 
 
 def launch_server(
-    mongo_uri: str, database: str, *, port: int | None = None, **env: str
+    mongo_uri: str | None, database: str, *, port: int | None = None, **env: str
 ) -> RunningServer:
     """Start ``anchor-server run`` (on ``port``, default a free one) and wait until it serves.
+
+    With ``mongo_uri`` ``None`` the server starts its own embedded FerretDB, as under
+    ``make run`` (give it ``ANCHOR_VAR_DIR`` and ``ANCHOR_DB_PORT``).
 
     Raises:
         RuntimeError: the server exited or did not become ready within two minutes.
     """
     port = port if port is not None else free_port()
     environment = {
-        **os.environ,
-        "MONGODB_URI": mongo_uri,
+        **{k: v for k, v in os.environ.items() if k != "MONGODB_URI"},
+        **({"MONGODB_URI": mongo_uri} if mongo_uri is not None else {}),
         "ANCHOR_DATABASE": database,
         "ANCHOR_PORT": str(port),
         "ANCHOR_HOST": "127.0.0.1",
@@ -124,7 +148,7 @@ def launch_server(
         text=True,
         cwd=REPO,
     )
-    server = RunningServer(process, port, database, mongo_uri)
+    server = RunningServer(process, port, database, mongo_uri or "")
     threading.Thread(target=_pump, args=(server,), daemon=True).start()
     if not server.ready.wait(120) or process.poll() is not None:
         server.stop()

@@ -162,6 +162,11 @@ class EmbeddedFerretDB:
             f"FerretDB did not answer on {self.uri} within {self.start_timeout_s}s"
         )
 
+    def poll(self) -> int | None:
+        """The exit status if the started process has exited, else ``None`` (also when it
+        was never started or was stopped)."""
+        return self._process.poll() if self._process is not None else None
+
     def stop(self, timeout_s: float = 10.0) -> None:
         """Stop the server (SIGTERM, then SIGKILL after ``timeout_s``)."""
         if self._process is None:

@@ -9,8 +9,10 @@ results to ``/anchoring/anchors`` subscribers, ``/anchoring/find`` and REST.
 
 Messages are queued (at most ``max_queue`` frames; the oldest is dropped when full) and
 processed one at a time, in arrival order, by one task, so a slow database never blocks
-the WebSocket. An invalid message is logged and counted, and ``/anchoring/perception/status``
-reports it (a publish has no reply channel in rosbridge v2).
+the WebSocket. While the database is unreachable the frame at the head waits (retried with
+back-off) and later frames queue behind it: they are anchored, in order, once it is back.
+An invalid message is logged and counted, and ``/anchoring/perception/status`` reports it
+(a publish has no reply channel in rosbridge v2).
 
 Wiring: ``perception_plugin`` is a server plugin (``Plugin = Callable[[Runtime], Any]``);
 it listens on the topic with :meth:`Hub.add_topic_listener`. A message that does not decode
@@ -24,15 +26,19 @@ import contextlib
 import logging
 import time
 from collections import deque
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Iterator, Mapping
 from dataclasses import dataclass
 from typing import Any, Final
+
+from prometheus_client.core import CounterMetricFamily, GaugeMetricFamily, Metric
+from prometheus_client.registry import Collector
 
 from anchoring.errors import (
     AnchoringError,
     DuplicateFrameError,
     InvalidAnchorError,
     PartitionLeaseError,
+    StoreUnavailableError,
 )
 from anchoring.management import AnchorManager, FrameReport, ManagerConfig, Tracker
 from anchoring.matching.model import MatchModel
@@ -50,6 +56,9 @@ FRAMES_SERVICE: Final = "/anchoring/perception/frames"
 FRAMES_TYPE: Final = "anchoring_msgs/PerceptionFrames"
 FRAMES_KEPT: Final = 1024  # anchored frames whose outcomes /anchoring/perception/frames serves
 MessageCallback = Callable[[Mapping[str, Any]], None]
+# waits for a database that went away: doubling from _RETRY_S up to _RETRY_MAX_S
+_RETRY_S: Final = 0.1
+_RETRY_MAX_S: Final = 2.0
 
 
 @dataclass(slots=True)
@@ -63,6 +72,7 @@ class PerceptionStats:
     dropped: int = 0
     duplicates: int = 0  # frames of a partition no newer than one anchored already
     held: int = 0  # times a frame waited for another process's partition lease to end
+    waited: int = 0  # times a frame waited for the database to come back
     match_ms_total: float = 0.0
     write_ms_total: float = 0.0
     last_error: str = ""
@@ -172,13 +182,32 @@ class PerceptionService:
             await self.store.take_lease(partition, self.lease_ttl_s)
 
     async def _run(self) -> None:
+        unavailable = 0.0  # the current wait for the database, 0 while it answers
         while True:
             while self._queue:
                 message = self._queue.popleft()
                 try:
                     await self.anchor(message)
+                    if unavailable:
+                        log.warning(
+                            "the database is back: anchoring %d held frames", self.queued + 1
+                        )
+                    unavailable = 0.0
                 except DuplicateFrameError:
                     self.stats.duplicates += 1  # re-sent after a take-over: anchored already
+                except StoreUnavailableError as exc:
+                    # The database is down or restarting; nothing of the frame was applied
+                    # (AnchorManager.process), so it is kept, first in line, and tried
+                    # again until the database answers. New frames still queue behind it
+                    # within max_queue (the oldest dropped, counted).
+                    self.stats.waited += 1
+                    self.stats.last_error = str(exc)
+                    self._queue.appendleft(message)
+                    if not unavailable:
+                        log.warning("the database is unavailable (%s): holding percept frames", exc)
+                    unavailable = min(unavailable * 2, _RETRY_MAX_S) if unavailable else _RETRY_S
+                    await asyncio.sleep(unavailable)
+                    continue
                 except PartitionLeaseError as exc:
                     # Another process anchors this partition, or held it and died: keep the
                     # frame until its lease runs out (the queue bound still applies).
@@ -199,6 +228,11 @@ class PerceptionService:
             self._idle.set()
             self._wake.clear()
             await self._wake.wait()
+
+    @property
+    def queued(self) -> int:
+        """Frames waiting to be anchored."""
+        return len(self._queue)
 
     async def drain(self) -> None:
         """Wait until every queued frame has been processed."""
@@ -227,7 +261,8 @@ class PerceptionService:
             "dropped": s.dropped,
             "duplicates": s.duplicates,
             "held": s.held,
-            "queued": len(self._queue),
+            "waited": s.waited,
+            "queued": self.queued,
             "match_ms_mean": s.match_ms_total / n,
             "write_ms_mean": s.write_ms_total / n,
             "last_error": s.last_error,
@@ -284,10 +319,36 @@ class PerceptionService:
         hub.register_service(FRAMES_SERVICE, FRAMES_TYPE, self.recent_frames)
 
 
+class _Collector(Collector):
+    """The percept stream's counters for ``/metrics``."""
+
+    def __init__(self, service: PerceptionService) -> None:
+        self.service = service
+
+    def collect(self) -> Iterator[Metric]:
+        s = self.service.stats
+        yield GaugeMetricFamily(
+            "anchor_percept_queue", "Percept frames waiting", value=self.service.queued
+        )
+        for name, doc, value in (
+            ("anchor_percept_frames", "Percept frames anchored", s.frames),
+            ("anchor_percept_invalid", "Percept messages refused as invalid", s.invalid),
+            ("anchor_percept_failed", "Percept frames that could not be anchored", s.failed),
+            ("anchor_percept_dropped", "Percept frames dropped from a full queue", s.dropped),
+            (
+                "anchor_percept_waited",
+                "Waits of a percept frame for the database to come back",
+                s.waited,
+            ),
+        ):
+            yield CounterMetricFamily(name, doc, value=value)
+
+
 def perception_plugin(runtime: Runtime) -> PerceptionService:
     """Server plugin: anchor ``/anchoring/percepts`` into the runtime's store."""
     service = PerceptionService(runtime.store)
     service.attach(runtime.hub)
+    runtime.metrics.add(_Collector(service))
     runtime.services["perception"] = service
     log.info("anchoring percepts from %s with model %s", TOPIC, service.manager.model.name)
     return service
