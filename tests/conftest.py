@@ -118,7 +118,7 @@ def _pump(server: RunningServer) -> None:
 
 
 def launch_server(
-    mongo_uri: str | None, database: str, *, port: int | None = None, **env: str
+    mongo_uri: str | None, database: str, port: int | None = None, /, **env: str
 ) -> RunningServer:
     """Start ``anchor-server run`` (on ``port``, default a free one) and wait until it serves.
 

@@ -65,7 +65,7 @@ def server_on_9090(mongo_uri: str) -> Iterator[RunningServer]:
     with socket.socket() as probe:
         if probe.connect_ex(("127.0.0.1", PORT)) == 0:
             pytest.fail(f"port {PORT} is in use (roslibpy's tests need it): stop what serves it")
-    server = launch_server(mongo_uri, "t_roslibpy_upstream", port=PORT, ANCHOR_SEED_ANCHORS="0")
+    server = launch_server(mongo_uri, "t_roslibpy_upstream", PORT, ANCHOR_SEED_ANCHORS="0")
     yield server
     server.stop()
 
