@@ -14,6 +14,7 @@
 | ``ANCHOR_FOLLOW_POLL_MS`` | ``20`` | ms between polls for others' commits (FerretDB; 0: off) |
 | ``ANCHOR_LOG_RETENTION`` | ``10`` | seconds superseded commits stay in the log |
 | ``ROSBRIDGE_AUTH_TOKEN`` | unset | turns authentication on (see PROTOCOL.md) |
+| ``ROSBRIDGE_ALLOWED_ORIGINS`` | unset | other sites whose pages may open the WebSocket (``*``) |
 | ``ROSBRIDGE_MAX_MESSAGE_SIZE`` | ``4194304`` | bytes, largest incoming message |
 | ``ANCHOR_LOG_LEVEL`` | ``info`` | debug, info, warning, error |
 """
@@ -25,6 +26,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 
 from server.rosbridge.config import RosbridgeConfig
+from server.rosbridge.origins import ANY, normalize_origin
 
 
 class SettingsError(ValueError):
@@ -51,6 +53,25 @@ def _float(env: Mapping[str, str], name: str, default: float) -> float:
         raise SettingsError(f"{name} must be a number, got {raw!r}") from exc
 
 
+def _origins(raw: str) -> frozenset[str]:
+    """``ROSBRIDGE_ALLOWED_ORIGINS``: comma-separated origins, normalised, or ``*``.
+
+    Raises:
+        SettingsError: an entry is not a web origin.
+    """
+    out = set()
+    for item in (x.strip() for x in raw.split(",")):
+        if not item:
+            continue
+        normal = ANY if item == ANY else normalize_origin(item)
+        if normal is None:
+            raise SettingsError(
+                f"ROSBRIDGE_ALLOWED_ORIGINS: {item!r} is not an origin (scheme://host[:port])"
+            )
+        out.add(normal)
+    return frozenset(out)
+
+
 @dataclass(frozen=True, slots=True)
 class Settings:
     mongodb_uri: str | None = None
@@ -65,6 +86,7 @@ class Settings:
     follow_poll_ms: float = 20.0
     log_retention_s: float = 10.0
     auth_token: str | None = None
+    allowed_origins: frozenset[str] = frozenset()
     max_message_size: int = 4 * 1024 * 1024
     log_level: str = "info"
 
@@ -89,6 +111,7 @@ class Settings:
             follow_poll_ms=_float(env, "ANCHOR_FOLLOW_POLL_MS", 20.0),
             log_retention_s=_float(env, "ANCHOR_LOG_RETENTION", 10.0),
             auth_token=env.get("ROSBRIDGE_AUTH_TOKEN") or None,
+            allowed_origins=_origins(env.get("ROSBRIDGE_ALLOWED_ORIGINS") or ""),
             max_message_size=_int(env, "ROSBRIDGE_MAX_MESSAGE_SIZE", 4 * 1024 * 1024),
             log_level=(env.get("ANCHOR_LOG_LEVEL") or "info").lower(),
         )
@@ -105,4 +128,8 @@ class Settings:
         return settings
 
     def rosbridge_config(self) -> RosbridgeConfig:
-        return RosbridgeConfig(auth_token=self.auth_token, max_message_size=self.max_message_size)
+        return RosbridgeConfig(
+            auth_token=self.auth_token,
+            max_message_size=self.max_message_size,
+            allowed_origins=self.allowed_origins,
+        )

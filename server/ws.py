@@ -28,6 +28,7 @@ from fastapi import APIRouter
 from starlette.websockets import WebSocket
 
 from server.rosbridge.hub import Hub
+from server.rosbridge.origins import origin_allowed
 from server.rosbridge.protocol import Frame
 from server.rosbridge.session import Session
 
@@ -187,6 +188,11 @@ def rosbridge_endpoint(hub: Hub) -> Endpoint:
         uvicorn_logger.addFilter(_CLIENT_MISTAKE_FILTER)
 
     async def rosbridge_websocket(websocket: WebSocket) -> None:
+        origin = websocket.headers.get("origin")
+        if not origin_allowed(origin, websocket.headers.get("host"), config.allowed_origins):
+            logger.warning("refused a WebSocket from origin %r (not allowed)", origin)
+            await websocket.close(code=1008)  # before accept: HTTP 403
+            return
         token = websocket.query_params.get("token")
         if token is not None and config.auth_required and not hub.check_token(token):
             await websocket.close(code=1008)  # before accept: HTTP 403

@@ -5,6 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from server.rosbridge.errors import ConfigurationError
+from server.rosbridge.origins import ANY, normalize_origin
 from server.rosbridge.protocol import StatusLevel
 
 MIB = 1024 * 1024
@@ -37,6 +38,9 @@ class RosbridgeConfig:
         auth_time_window: seconds a rosauth MAC's ``t`` may differ from the server clock.
         send_queue_limit: bytes queued for a slow client before it is disconnected
             (enforced by the WebSocket adapter).
+        allowed_origins: web origins besides the server's own whose pages may open a
+            WebSocket (``*``: any); clients that send no ``Origin`` are always let in
+            (:mod:`server.rosbridge.origins`, enforced by the WebSocket adapter).
         node_name: the node name the server reports in ``/rosapi/nodes``.
     """
 
@@ -55,6 +59,7 @@ class RosbridgeConfig:
     auth_max_failures: int = 3
     auth_time_window: float = 5.0
     send_queue_limit: int = 64 * MIB
+    allowed_origins: frozenset[str] = frozenset()
     node_name: str = "/anchor_server"
 
     def __post_init__(self) -> None:
@@ -78,6 +83,12 @@ class RosbridgeConfig:
                 raise ConfigurationError(f"{name} must be positive, got {value}")
         if self.auth_token is not None and not self.auth_token:
             raise ConfigurationError("auth_token must be None (off) or a non-empty string")
+        for origin in self.allowed_origins:
+            if origin != ANY and normalize_origin(origin) != origin:
+                raise ConfigurationError(
+                    f"allowed origin {origin!r} is not of the form scheme://host[:port] "
+                    f"(lower case, no path; or '*')"
+                )
 
     @property
     def auth_required(self) -> bool:

@@ -41,3 +41,21 @@ def test_a_variable_sets_its_field(env: dict[str, str], field: str, value: objec
 def test_an_unusable_value_is_refused_by_name(env: dict[str, str], message: str) -> None:
     with pytest.raises(SettingsError, match=message):
         Settings.from_env(env)
+
+
+@pytest.mark.parametrize(
+    ("raw", "expected"),
+    [
+        ("", frozenset()),
+        ("https://Ops.Example.org, http://localhost:3000", frozenset({"https://ops.example.org", "http://localhost:3000"})),
+        ("*", frozenset({"*"})),
+    ],
+)  # fmt: skip
+def test_allowed_origins_are_read_and_normalised(raw: str, expected: frozenset[str]) -> None:
+    settings = Settings.from_env({"ROSBRIDGE_ALLOWED_ORIGINS": raw})
+    assert settings.rosbridge_config().allowed_origins == expected
+
+
+def test_a_bad_allowed_origin_is_refused() -> None:
+    with pytest.raises(SettingsError, match="ROSBRIDGE_ALLOWED_ORIGINS"):
+        Settings.from_env({"ROSBRIDGE_ALLOWED_ORIGINS": "evil"})
