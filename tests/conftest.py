@@ -49,6 +49,15 @@ def mongo_uri(tmp_path_factory: pytest.TempPathFactory) -> Iterator[str]:
 
 
 @pytest.fixture
+def ferretdb(tmp_path: Path) -> Iterator[EmbeddedFerretDB]:
+    """A FerretDB of the test's own, on a free port: killing it disturbs nobody else."""
+    server = EmbeddedFerretDB(tmp_path / "ferretdb", port=free_port())
+    server.start()
+    yield server
+    server.stop()
+
+
+@pytest.fixture
 def database_name(request: pytest.FixtureRequest) -> str:
     # FerretDB limits database names to 63 characters of [A-Za-z0-9_-].
     stem = re.sub(r"[^A-Za-z0-9_]", "_", request.node.name)[:40]

@@ -18,7 +18,6 @@ got): the blamed errors are the first of those it counts as ``merged``, ``split`
 from __future__ import annotations
 
 import dataclasses
-import time
 from collections import Counter
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -27,6 +26,7 @@ from pathlib import Path
 
 from anchoring.management import AnchorManager
 from anchoring.perception.percept import PerceptAttributes
+from anchoring.replay.local import LocalAnchoring
 from anchoring.replay.recording import RecordedFrame
 from anchoring.replay.scoring import ALL, Outcome
 
@@ -79,12 +79,7 @@ async def replay_attributed(
     Raises:
         MatchModelError: the model cannot be loaded.
     """
-    from anchoring.management import MemorySpace
-    from anchoring.matching.model import load_default_model, load_model
-    from anchoring.tracking import AnchorTracker
-
-    model = load_model(model_path) if model_path is not None else load_default_model()
-    managers: dict[str, AnchorManager] = {}
+    local = LocalAnchoring(tracker=tracker, model_path=model_path)
     anchor_of: dict[tuple[str, int], str] = {}  # object → the anchor its first sighting got
     owner: dict[tuple[str, str], tuple[str, int]] = {}  # (run, symbol) → first object
     erred: set[tuple[str, int]] = set()
@@ -92,11 +87,7 @@ async def replay_attributed(
     errors: list[FirstError] = []
     out: list[list[Outcome] | None] = []
     for frame in frames:
-        manager = managers.get(frame.run)
-        if manager is None:
-            manager = managers[frame.run] = AnchorManager(
-                MemorySpace(), model, tracker=AnchorTracker() if tracker else None
-            )
+        manager = local.manager(frame.run)
         percepts = frame.decoded.percepts
         truth = [frame.truth[i] if i < len(frame.truth) else None for i in range(len(percepts))]
         proposed: dict[int, bool] = {}
@@ -105,8 +96,7 @@ async def replay_attributed(
             live = manager.space.index.get(expected) if expected is not None else None
             if live is not None and (frame.run, obj_id) not in erred:
                 proposed[i] = proposes(manager, percepts[i], live.symbol)
-        t = frame.stamp if frame.stamp > 0 else time.time()
-        report = await manager.process(percepts, t)
+        report = await manager.process(percepts, local.stamp(frame))
         outcomes = [Outcome(o.percept, o.symbol, o.action.value) for o in report.outcomes]
         out.append(outcomes)
         counts = Counter(x for x in truth if x)

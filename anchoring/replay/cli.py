@@ -61,21 +61,12 @@ async def replay_local(
     Raises:
         MatchModelError: the model cannot be loaded.
     """
-    from anchoring.management import AnchorManager, MemorySpace
-    from anchoring.matching.model import load_default_model, load_model
-    from anchoring.tracking import AnchorTracker
+    from anchoring.replay.local import LocalAnchoring
 
-    model = load_model(model_path) if model_path is not None else load_default_model()
-    managers: dict[str, AnchorManager] = {}
+    local = LocalAnchoring(tracker=tracker, model_path=model_path)
     out: list[list[Outcome] | None] = []
     for frame in frames:
-        manager = managers.get(frame.run)
-        if manager is None:
-            manager = managers[frame.run] = AnchorManager(
-                MemorySpace(), model, tracker=AnchorTracker() if tracker else None
-            )
-        t = frame.stamp if frame.stamp > 0 else time.time()
-        report = await manager.process(frame.decoded.percepts, t)
+        report = await local.manager(frame.run).process(frame.decoded.percepts, local.stamp(frame))
         out.append([Outcome(o.percept, o.symbol, o.action.value) for o in report.outcomes])
     return out
 

@@ -30,7 +30,7 @@ from collections.abc import Callable, Iterator, Mapping
 from dataclasses import dataclass
 from typing import Any, Final
 
-from prometheus_client.core import CounterMetricFamily, GaugeMetricFamily, Metric
+from prometheus_client.core import GaugeMetricFamily, Metric
 from prometheus_client.registry import Collector
 
 from anchoring.errors import (
@@ -45,6 +45,7 @@ from anchoring.matching.model import MatchModel
 from anchoring.perception.messages import MESSAGE_TYPE, TOPIC, PerceptMessage, decode_message
 from anchoring.store import AnchorStore
 from server.args import check_keys, opt_float, opt_int, opt_str
+from server.metrics import counters
 from server.rosbridge.hub import Hub
 from server.runtime import Runtime
 
@@ -330,18 +331,19 @@ class _Collector(Collector):
         yield GaugeMetricFamily(
             "anchor_percept_queue", "Percept frames waiting", value=self.service.queued
         )
-        for name, doc, value in (
-            ("anchor_percept_frames", "Percept frames anchored", s.frames),
-            ("anchor_percept_invalid", "Percept messages refused as invalid", s.invalid),
-            ("anchor_percept_failed", "Percept frames that could not be anchored", s.failed),
-            ("anchor_percept_dropped", "Percept frames dropped from a full queue", s.dropped),
+        yield from counters(
             (
-                "anchor_percept_waited",
-                "Waits of a percept frame for the database to come back",
-                s.waited,
-            ),
-        ):
-            yield CounterMetricFamily(name, doc, value=value)
+                ("anchor_percept_frames", "Percept frames anchored", s.frames),
+                ("anchor_percept_invalid", "Percept messages refused as invalid", s.invalid),
+                ("anchor_percept_failed", "Percept frames that could not be anchored", s.failed),
+                ("anchor_percept_dropped", "Percept frames dropped from a full queue", s.dropped),
+                (
+                    "anchor_percept_waited",
+                    "Waits of a percept frame for the database to come back",
+                    s.waited,
+                ),
+            )
+        )
 
 
 def perception_plugin(runtime: Runtime) -> PerceptionService:

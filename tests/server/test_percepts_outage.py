@@ -12,27 +12,18 @@ from __future__ import annotations
 import asyncio
 import logging
 from collections.abc import Iterator
-from pathlib import Path
 
 import pytest
 
 from anchoring.perception.messages import encode_message
 from anchoring.store import AnchorStore, StoreConfig
-from anchoring.store.embedded import EmbeddedFerretDB, free_port
+from anchoring.store.embedded import EmbeddedFerretDB
 from server.services.perception import PerceptionService
 from tests.anchoring.management.conftest import make_percept
 
 pytestmark = pytest.mark.anyio
 T0 = 1_700_000_000.0
 MUG, BOWL = make_percept(), make_percept("bowl", (0.5, 0.0, 0.8), color="blue")
-
-
-@pytest.fixture
-def ferretdb(tmp_path: Path) -> Iterator[EmbeddedFerretDB]:
-    server = EmbeddedFerretDB(tmp_path / "data", port=free_port())
-    server.start()
-    yield server
-    server.stop()
 
 
 class Logged(logging.Handler):

@@ -6,7 +6,7 @@ Each test runs its own FerretDB so that killing it disturbs nobody else.
 from __future__ import annotations
 
 import asyncio
-from collections.abc import Callable, Iterator
+from collections.abc import Callable
 from pathlib import Path
 
 import pytest
@@ -17,14 +17,6 @@ from anchoring.store import AnchorStore, StoreConfig
 from anchoring.store.embedded import EmbeddedFerretDB, free_port
 
 pytestmark = pytest.mark.anyio
-
-
-@pytest.fixture
-def ferretdb(tmp_path: Path) -> Iterator[EmbeddedFerretDB]:
-    server = EmbeddedFerretDB(tmp_path / "data", port=free_port())
-    server.start()
-    yield server
-    server.stop()
 
 
 def config(db: EmbeddedFerretDB, deadline: float) -> StoreConfig:

@@ -9,11 +9,10 @@ import socket
 import threading
 import time
 from collections.abc import Iterator
-from pathlib import Path
 
 import pytest
 
-from anchoring.store.embedded import EmbeddedFerretDB, free_port, ping
+from anchoring.store.embedded import EmbeddedFerretDB, ping
 from anchoring.store.supervisor import Supervisor
 
 
@@ -68,14 +67,6 @@ def _take_port(port: int) -> socket.socket:
         sock.listen()
         return sock
     raise AssertionError(f"port {port} was not released")
-
-
-@pytest.fixture
-def ferretdb(tmp_path: Path) -> Iterator[EmbeddedFerretDB]:
-    server = EmbeddedFerretDB(tmp_path / "data", port=free_port(), start_timeout_s=5)
-    server.start()
-    yield server
-    server.stop()
 
 
 def test_a_killed_database_is_restarted(
