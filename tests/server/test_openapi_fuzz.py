@@ -27,15 +27,29 @@ def server(mongo_uri: str) -> Iterator[RunningServer]:
     server.stop()
 
 
-def test_no_generated_request_gets_a_server_error(server: RunningServer) -> None:
+def test_no_generated_request_gets_a_server_error(server: RunningServer, tmp_path: Path) -> None:
     cli = shutil.which("schemathesis", path=str(Path(sys.executable).parent))
     assert cli is not None, "schemathesis is a dev dependency: make test installs it"
     log_start = len(server.log)
     done = subprocess.run(
-        [cli, "run", f"{server.http}/openapi.json", "--checks", "not_a_server_error",
-         "--max-examples", "50", "--seed", "11", "--no-color"],
-        capture_output=True, text=True, timeout=800, check=False,
-    )  # fmt: skip
+        [
+            cli,
+            "run",
+            f"{server.http}/openapi.json",
+            "--checks",
+            "not_a_server_error",
+            "--max-examples",
+            "50",
+            "--seed",
+            "11",
+            "--no-color",
+        ],
+        capture_output=True,
+        text=True,
+        timeout=800,
+        check=False,
+        cwd=tmp_path,
+    )  # fmt: skip  (cwd: schemathesis keeps its example database there)
     report = done.stdout[-6000:] + done.stderr[-2000:]
     assert done.returncode == 0, report
     summary = done.stdout.split("SUMMARY")[-1]
