@@ -2,62 +2,40 @@
 
 Hot paths (frame matching, ``/anchoring/find``, semantic requests) read this index and
 never query MongoDB: on FerretDB every non-``_id`` query scans the collection. The
-:class:`~anchoring.store.store.AnchorStore` is the only writer; it applies a change here
-right after MongoDB acknowledged it, so the index always equals the acknowledged state.
+:class:`~anchoring.store.working_set.WorkingSet` is the only writer; it applies a change
+here right after the commit is durable, so the index always equals the committed state.
 
-Lookups are posting lists (field value → symbols). Each posting list also has a cached
-order (most recently seen first), rebuilt lazily after it changes, so a query walks the
-ordered smallest list and checks membership in the others: the cost grows with the
-number of matches of its most selective constraint, not with the size of the anchor space.
+Three structures, all kept in step on every write (no lazy re-sort after a write):
+
+* per (field, value) a posting list in find order (:class:`SortedKeys`, most recently
+  seen first), and one of the whole working set: a page of a one-constraint query is a
+  slice of one of them;
+* the cells (:mod:`anchoring.store.cells`): anchors grouped by their whole description.
+  ``total`` and ``counts_by`` of any query are sums over its matching cells, and a page of
+  a query with several constraints is a walk of its smallest posting or a merge of its
+  cells (:mod:`anchoring.store.paging`);
+* a cache of recent results, each valid until an anchor it matches is written.
+
+So a find costs what its page and its cells need, never what its matches number.
 """
 
 from __future__ import annotations
 
+import contextlib
 import math
 from collections import defaultdict
 from collections.abc import Iterable, Iterator, Mapping
 from dataclasses import dataclass
-from enum import StrEnum
 from typing import Final
 
 from anchoring.model import Anchor, Description
+from anchoring.store import cells as cell_counts
+from anchoring.store.cells import Cell, CellKey, CellTable, cell_key, key_entries
+from anchoring.store.paging import page_keys
+from anchoring.store.query import AnchorQuery, Field
+from anchoring.store.sorted_keys import SortedKeys, SortKey
 
-
-class Field(StrEnum):
-    """Anchor fields with a posting list."""
-
-    CATEGORY = "category"
-    SYNSET = "synset"
-    COLOR = "color"
-    SIZE = "size"
-    LOCATION = "location"
-    ROOM = "room"
-    STATE = "state"
-    HYPERNYM = "hypernym"
-
-
-@dataclass(frozen=True, slots=True)
-class AnchorQuery:
-    """A conjunctive query over the working set; ``None`` fields are unconstrained.
-
-    ``hypernym`` matches anchors whose category has that synset on a hypernym path
-    (filled by the semantic layer). Results are ordered most recently seen first, then
-    by symbol, and paged by ``offset`` / ``limit``.
-    """
-
-    category: str | None = None
-    synset: str | None = None
-    color: str | None = None
-    size: str | None = None
-    location: str | None = None
-    room: str | None = None
-    state: str | None = None
-    hypernym: str | None = None
-    limit: int | None = None
-    offset: int = 0
-
-    def constraints(self) -> list[tuple[Field, str]]:
-        return [(f, v) for f, name in _FIELDS if (v := getattr(self, name)) is not None]
+__all__ = ["AnchorIndex", "AnchorQuery", "CategoryInfo", "Field", "VolumeStatistics"]
 
 
 @dataclass(frozen=True, slots=True)
@@ -84,9 +62,8 @@ class VolumeStatistics:
     log_std: float
 
 
-_EMPTY: Final[frozenset[str]] = frozenset()
-_FIELDS: Final = tuple((f, f.value) for f in Field)
-_ALL: Final = (Field.CATEGORY, "\x00all")  # cache key of the order of the whole working set
+Entry = tuple[Field, str]
+_ALL: Final = (Field.CATEGORY, "\x00all")  # results of queries without constraints are filed here
 _RESULT_CACHE: Final = 4096
 
 
@@ -114,21 +91,27 @@ class _Moments:
 
 
 class AnchorIndex:
-    """The working set: anchors by symbol, posting lists, aliases of merged symbols."""
+    """The working set: anchors by symbol, ordered postings, cells, merged-symbol aliases."""
 
     def __init__(self) -> None:
         self._anchors: dict[str, Anchor] = {}
-        self._postings: dict[Field, dict[str, set[str]]] = {f: defaultdict(set) for f in Field}
-        self._by_description: dict[Description, set[str]] = defaultdict(set)
         self._aliases: dict[str, str] = {}
-        self._keys: dict[str, tuple[float, str]] = {}  # symbol → sort key
-        self._ordered: dict[tuple[Field, str], list[str]] = {}
+        self._keys: dict[str, SortKey] = {}  # symbol → its place in find order
+        self._cell_of: dict[str, Cell] = {}
+        self._cells = CellTable()
+        self._ordered: dict[Field, dict[str, SortedKeys]] = {f: {} for f in Field}
+        self._all = SortedKeys()
+        # False while a bulk load defers the ordered lists (postings and cell members):
+        # they are then rebuilt at once, by sorting, before the next read.
+        self._in_order = True
+        self._by_description: dict[Description, set[str]] = defaultdict(set)
         # Results of recent searches, each valid until an anchor it matches is written.
         # Every cached query is filed under one of its constraints (``_ALL`` when it has
         # none): only an anchor with that field value can match it, so a write checks the
         # queries filed under the anchor's own values instead of clearing them all.
         self._results: dict[AnchorQuery, tuple[list[Anchor], int]] = {}
-        self._filed: dict[tuple[Field, str], set[AnchorQuery]] = defaultdict(set)
+        self._filed: dict[Entry, set[AnchorQuery]] = defaultdict(set)
+        self._matched: tuple[int, tuple[Entry, ...], set[Cell]] | None = None
         self._version = 0
         self._category_synset: dict[str, str] = {}
         self._volume = _Moments()
@@ -164,18 +147,10 @@ class AnchorIndex:
 
     def symbols(self, query: AnchorQuery) -> set[str] | frozenset[str]:
         """Return the symbols matching every constraint of ``query`` (unordered, unpaged)."""
-        sets: list[set[str]] = []
-        for field_, value in query.constraints():
-            posting = self._postings[field_].get(value)
-            if not posting:
-                return _EMPTY
-            sets.append(posting)
-        if not sets:
+        constraints = query.constraints()
+        if not constraints:
             return frozenset(self._anchors)
-        sets.sort(key=len)
-        if len(sets) == 1:
-            return sets[0]
-        return set.intersection(*sets)
+        return {key[1] for cell in self._matching(constraints) for key in cell.members}
 
     def find(self, query: AnchorQuery) -> list[Anchor]:
         """Return the anchors matching ``query``, most recently seen first, paged."""
@@ -199,69 +174,59 @@ class AnchorIndex:
         self._filed[constraints[0] if constraints else _ALL].add(query)
         return result
 
-    def _forget_results(self, anchor: Anchor) -> None:
-        """Drop the remembered searches that ``anchor`` matches (before or after a write:
-        both calls happen); the others cannot change."""
-        filed = self._filed
-        if not filed:
-            return
-        entries = set(self._entries(anchor))
-        for key in (*entries, _ALL):
-            queries = filed.get(key)
-            if not queries:
-                continue
-            # A query matches when every one of its constraints is among the anchor's values.
-            stale = [q for q in queries if entries.issuperset(q.constraints())]
-            for query in stale:
-                queries.discard(query)
-                del self._results[query]
-            if not queries:
-                del filed[key]
-
     def _search(self, query: AnchorQuery) -> tuple[list[Anchor], int]:
+        self._ensure_order()
         constraints = query.constraints()
-        if constraints:
-            postings = []
-            for field_, value in constraints:
-                posting = self._postings[field_].get(value)
-                if not posting:
-                    return [], 0
-                postings.append((len(posting), field_, value, posting))
-            postings.sort(key=lambda p: p[0])
-            _, field_, value, _ = postings[0]
-            matches = self._order((field_, value))
-            # One tight pass per further constraint, most selective first.
-            for _, _, _, other in postings[1:]:
-                matches = [s for s in matches if s in other]
+        start = query.offset
+        stop = None if query.limit is None else start + query.limit
+        if not constraints:
+            keys, total = self._all.slice(start, stop), len(self._anchors)
+        elif len(constraints) == 1:
+            field_, value = constraints[0]
+            posting = self._ordered[field_].get(value)
+            if posting is None:
+                return [], 0
+            keys, total = posting.slice(start, stop), len(posting)
         else:
-            matches = self._order(_ALL)
-        stop = None if query.limit is None else query.offset + query.limit
+            cells = self._matching(constraints)
+            total = cell_counts.total(cells)
+            if not total:
+                return [], 0
+            driver = min((self._ordered[f][v] for f, v in constraints), key=len)
+            keys = page_keys(driver, cells, self._cell_of, total=total, start=start, stop=stop)
         anchors = self._anchors
-        return [anchors[s] for s in matches[query.offset : stop]], len(matches)
+        return [anchors[key[1]] for key in keys], total
+
+    def _matching(self, constraints: list[Entry]) -> set[Cell]:
+        """The cells matching ``constraints`` (remembered for the next call on the same
+        version: ``find`` with ``counts_by`` asks twice)."""
+        self._ensure_order()
+        key = tuple(constraints)
+        memo = self._matched
+        if memo is not None and memo[0] == self._version and memo[1] == key:
+            return memo[2]
+        cells = self._cells.matching(constraints)
+        self._matched = (self._version, key, cells)
+        return cells
 
     def count(self, query: AnchorQuery) -> int:
-        return len(self.symbols(query))
+        """How many anchors match ``query`` (its paging ignored)."""
+        constraints = query.constraints()
+        if not constraints:
+            return len(self._anchors)
+        return cell_counts.total(self._matching(constraints))
 
     def facet(self, query: AnchorQuery, field_: Field) -> dict[str, int]:
         """How many anchors matching ``query`` have each value of ``field_`` (zeros left
-        out), largest first: one intersection per value, not a pass over the anchors."""
-        matches = self.symbols(query)
-        counts = {
-            value: len(posting) if not query.constraints() else len(matches & posting)
-            for value, posting in self._postings[field_].items()
-            if posting
-        }
+        out), largest first: a sum over the query's cells, not a pass over the anchors."""
+        constraints = query.constraints()
+        if constraints:
+            counts: Mapping[str, int] = cell_counts.counts(self._matching(constraints), field_)
+        else:
+            counts = self.values(field_)
         return dict(
             sorted(((v, n) for v, n in counts.items() if n), key=lambda vn: (-vn[1], vn[0]))
         )
-
-    def _order(self, key: tuple[Field, str]) -> list[str]:
-        ordered = self._ordered.get(key)
-        if ordered is None:
-            members = self._anchors if key is _ALL else self._postings[key[0]][key[1]]
-            ordered = sorted(members, key=self._keys.__getitem__)
-            self._ordered[key] = ordered
-        return ordered
 
     def by_description(self, description: Description) -> set[str] | frozenset[str]:
         """Symbols with exactly this ``{class, color, size}`` (the compound-index lookup)."""
@@ -269,14 +234,15 @@ class AnchorIndex:
 
     def values(self, field_: Field) -> Mapping[str, int]:
         """Distinct values of ``field_`` with their anchor counts."""
-        return {v: len(s) for v, s in self._postings[field_].items() if s}
+        self._ensure_order()
+        return {v: len(keys) for v, keys in self._ordered[field_].items()}
 
     def categories(self) -> list[CategoryInfo]:
         """Categories present, with their synset and anchor count, most frequent first."""
         infos = [
-            CategoryInfo(c, self._category_synset.get(c, ""), len(s))
-            for c, s in self._postings[Field.CATEGORY].items()
-            if s
+            CategoryInfo(c, self._category_synset.get(c, ""), n)
+            for c, n in self.values(Field.CATEGORY).items()
+            if n
         ]
         infos.sort(key=lambda i: (-i.count, i.category))
         return infos
@@ -290,28 +256,51 @@ class AnchorIndex:
         log_mean, log_std = self._log_volume.mean_std()
         return VolumeStatistics(self._volume.n, mean, std, log_mean, log_std)
 
-    # -- writes (called by the store only, after MongoDB acknowledged) -------------------
+    # -- writes (called by the working set only, after the commit is durable) ------------
 
     def put(self, anchor: Anchor) -> Anchor | None:
         """Insert or replace ``anchor``; return the anchor it replaced, if any."""
-        old = self._anchors.get(anchor.symbol)
-        if old is not None:
-            self._unlink(old)
-        self._anchors[anchor.symbol] = anchor
-        self._link(anchor)
+        symbol = anchor.symbol
+        old = self._anchors.get(symbol)
+        key = sort_key(anchor)
+        new_cell = cell_key(anchor)
+        self._version += 1
+        self._forget_results(new_cell)
+        if old is None:
+            self._anchors[symbol] = anchor
+            self._link(symbol, key, new_cell)
+        else:
+            old_cell = self._cell_of[symbol]
+            self._forget_results(old_cell.key)
+            self._anchors[symbol] = anchor
+            old_key = self._keys[symbol]
+            if old_key != key or old_cell.key != new_cell:
+                self._move(symbol, old_key, old_cell, key, new_cell)
+            self._account(old, -1)
+        self._account(anchor, +1)
         for alias in anchor.merged:
-            self._aliases[alias] = anchor.symbol
+            self._aliases[alias] = symbol
         return old
 
     def put_many(self, anchors: Iterable[Anchor]) -> None:
-        for anchor in anchors:
-            self.put(anchor)
+        """:meth:`put` each anchor; into an empty index as one bulk load."""
+        bulk: contextlib.AbstractContextManager[None] = (
+            contextlib.nullcontext() if self._anchors else self.bulk()
+        )
+        with bulk:
+            for anchor in anchors:
+                self.put(anchor)
 
     def remove(self, symbol: str, *, merged_into: str | None = None) -> Anchor | None:
         """Remove an anchor; with ``merged_into`` its symbol stays an alias of the keeper."""
         old = self._anchors.pop(symbol, None)
         if old is not None:
-            self._unlink(old)
+            self._version += 1
+            cell = self._cell_of.pop(symbol)
+            key = self._keys.pop(symbol)
+            self._forget_results(cell.key)
+            self._unlink(key, cell)
+            self._account(old, -1)
         for alias, target in list(self._aliases.items()):
             if target == symbol:
                 if merged_into is None:
@@ -322,51 +311,145 @@ class AnchorIndex:
             self._aliases[symbol] = merged_into
         return old
 
-    def _entries(self, anchor: Anchor) -> Iterator[tuple[Field, str]]:
-        yield Field.CATEGORY, anchor.category
-        yield Field.SYNSET, anchor.synset
-        yield Field.COLOR, anchor.color
-        yield Field.SIZE, anchor.size
-        yield Field.LOCATION, anchor.location
-        yield Field.ROOM, anchor.room
-        yield Field.STATE, anchor.state.value
-        for hypernym in anchor.hypernyms:
-            yield Field.HYPERNYM, hypernym
+    @contextlib.contextmanager
+    def bulk(self) -> Iterator[None]:
+        """Defer the ordered lists during many writes (loading a working set): they are
+        rebuilt by sorting once at the end instead of one insertion per anchor and field."""
+        self._in_order = False
+        try:
+            yield
+        finally:
+            self._ensure_order()
 
-    def _link(self, anchor: Anchor) -> None:
-        self._version += 1
-        self._forget_results(anchor)
-        self._keys[anchor.symbol] = (-anchor.last_seen, anchor.symbol)
-        self._ordered.pop(_ALL, None)
-        for field_, value in self._entries(anchor):
-            self._postings[field_][value].add(anchor.symbol)
-            self._ordered.pop((field_, value), None)
-        self._by_description[anchor.description].add(anchor.symbol)
-        if anchor.synset:
-            self._category_synset[anchor.category] = anchor.synset
-        self._account_volume(anchor, +1)
+    def _link(self, symbol: str, key: SortKey, cell_key_: CellKey) -> None:
+        self._keys[symbol] = key
+        cell = self._cells.cell(cell_key_)
+        self._cell_of[symbol] = cell
+        if self._in_order:
+            cell.members.add(key)
+            self._all.add(key)
+            ordered = self._ordered
+            for field_, value in key_entries(cell_key_):
+                posting = ordered[field_].get(value)
+                if posting is None:
+                    posting = ordered[field_][value] = SortedKeys()
+                posting.add(key)
 
-    def _unlink(self, anchor: Anchor) -> None:
-        self._version += 1
-        self._forget_results(anchor)
-        self._keys.pop(anchor.symbol, None)
-        self._ordered.pop(_ALL, None)
-        for field_, value in self._entries(anchor):
-            self._ordered.pop((field_, value), None)
-            posting = self._postings[field_].get(value)
-            if posting is not None:
-                posting.discard(anchor.symbol)
+    def _unlink(self, key: SortKey, cell: Cell) -> None:
+        if self._in_order:
+            cell.members.remove(key)
+            self._all.remove(key)
+            ordered = self._ordered
+            for field_, value in key_entries(cell.key):
+                posting = ordered[field_][value]
+                posting.remove(key)
                 if not posting:
-                    del self._postings[field_][value]
-        desc = self._by_description.get(anchor.description)
-        if desc is not None:
-            desc.discard(anchor.symbol)
-            if not desc:
-                del self._by_description[anchor.description]
-        self._account_volume(anchor, -1)
+                    del ordered[field_][value]
+            self._cells.discard_if_empty(cell)
 
-    def _account_volume(self, anchor: Anchor, sign: int) -> None:
+    def _move(
+        self, symbol: str, old_key: SortKey, old_cell: Cell, key: SortKey, new_cell: CellKey
+    ) -> None:
+        """Move an anchor to its new place: a posting it stays in is touched only when its
+        place in find order changed."""
+        if not self._in_order or old_key != key:
+            self._keys.pop(symbol)
+            self._unlink(old_key, old_cell)
+            self._link(symbol, key, new_cell)
+            return
+        cell = self._cells.cell(new_cell)
+        self._cell_of[symbol] = cell
+        old_cell.members.remove(key)
+        cell.members.add(key)
+        old_entries = set(key_entries(old_cell.key))
+        new_entries = set(key_entries(new_cell))
+        ordered = self._ordered
+        for field_, value in old_entries - new_entries:
+            posting = ordered[field_][value]
+            posting.remove(key)
+            if not posting:
+                del ordered[field_][value]
+        for field_, value in new_entries - old_entries:
+            joined = ordered[field_].get(value)
+            if joined is None:
+                joined = ordered[field_][value] = SortedKeys()
+            joined.add(key)
+        self._cells.discard_if_empty(old_cell)
+
+    def _ensure_order(self) -> None:
+        """Rebuild the ordered lists after a bulk load: each cell's members sorted once,
+        then each posting as the sorted concatenation of its cells (sorted runs, which the
+        sort merges in linear time)."""
+        if self._in_order:
+            return
+        members: dict[Cell, list[SortKey]] = defaultdict(list)
+        keys, cell_of = self._keys, self._cell_of
+        for symbol, key in keys.items():
+            members[cell_of[symbol]].append(key)
+        postings: dict[Entry, list[SortKey]] = defaultdict(list)
+        everything: list[SortKey] = []
+        for cell in list(self._cells):
+            ordered = members.get(cell)
+            if not ordered:
+                cell.members = SortedKeys()
+                self._cells.discard_if_empty(cell)
+                continue
+            ordered.sort()
+            cell.members = SortedKeys.from_sorted(ordered)
+            everything.extend(ordered)
+            for entry in key_entries(cell.key):
+                postings[entry].extend(ordered)
+        everything.sort()
+        self._all = SortedKeys.from_sorted(everything)
+        self._ordered = {f: {} for f in Field}
+        for (field_, value), ordered in postings.items():
+            ordered.sort()
+            self._ordered[field_][value] = SortedKeys.from_sorted(ordered)
+        self._in_order = True
+
+    def _forget_results(self, cell_key_: CellKey) -> None:
+        """Drop the remembered searches that an anchor of this cell matches (called with
+        its cell before and after a write); the others cannot change."""
+        filed = self._filed
+        if not filed:
+            return
+        entries = set(key_entries(cell_key_))
+        for key in (*entries, _ALL):
+            queries = filed.get(key)
+            if not queries:
+                continue
+            # A query matches when every one of its constraints is among the anchor's values.
+            stale = [q for q in queries if entries.issuperset(q.constraints())]
+            for query in stale:
+                queries.discard(query)
+                del self._results[query]
+            if not queries:
+                del filed[key]
+
+    def _account(self, anchor: Anchor, sign: int) -> None:
+        """Keep the description lookup, category synsets and volume moments in step."""
+        desc = anchor.description
+        if sign > 0:
+            self._by_description[desc].add(anchor.symbol)
+            if anchor.synset:
+                self._category_synset[anchor.category] = anchor.synset
+        else:
+            symbols = self._by_description.get(desc)
+            if symbols is not None:
+                symbols.discard(anchor.symbol)
+                if not symbols:
+                    del self._by_description[desc]
         volume = anchor.volume
         if volume > 0.0:
             self._volume.add(volume, sign)
             self._log_volume.add(math.log(volume), sign)
+
+
+_EMPTY: Final[frozenset[str]] = frozenset()
+
+
+def sort_key(anchor: Anchor) -> SortKey:
+    """The place of ``anchor`` in find order; a ``NaN`` time sorts as the oldest (it must
+    compare equal to itself, or its key could not be found again)."""
+    t = anchor.last_seen
+    return (math.inf if math.isnan(t) else -t, anchor.symbol)

@@ -225,8 +225,9 @@ class AnchorStore(WorkingSet):
         self.revision = 0
         assert self._mongo_log is not None
         commits = await self._mongo_log.read_all()
-        for commit in commits:
-            self._apply(commit)
+        with index.bulk():  # one sort at the end, not an insertion per anchor and field
+            for commit in commits:
+                self._apply(commit)
         # What a process that stopped left as garbage is this one's to compact.
         self._garbage = [(seq, 0.0) for seq, live in self._live.items() if live == 0]
         self._garbage = [g for g in self._garbage if g[0] not in self._keep]
