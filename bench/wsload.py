@@ -193,6 +193,7 @@ def run_load(
     processes: int = 1,
     progress: bool = False,
     server_pid: int | None = None,
+    start_delay: float | None = None,
 ) -> LoadResult:
     """Run ``clients`` concurrent call->reply->call loops against ``url``.
 
@@ -201,6 +202,9 @@ def run_load(
     contains ``"result":true``. Clients are spread over ``processes`` worker processes.
     With ``server_pid``, the server's CPU time during the measured window is sampled
     (``server_cpu_us`` per call): less sensitive to other load on the machine than calls/s.
+    ``start_delay`` is the time the workers get to start and connect before the clients
+    begin (default 1 s + 0.5 s per process); a worker that is not ready by then sends
+    nothing in the window, so give a loaded machine more.
     Workers are spawned processes: call this from a module or under
     ``if __name__ == "__main__":``.
 
@@ -211,7 +215,9 @@ def run_load(
     ctx = mp.get_context("spawn")
     processes = max(1, min(processes, clients))
     groups = [list(range(p, clients, processes)) for p in range(processes)]
-    start_at = time.monotonic() + 1.0 + 0.5 * processes  # time for spawn + connect
+    # Time for spawn + connect (a spawned worker imports the caller's main module first).
+    delay = 1.0 + 0.5 * processes if start_delay is None else start_delay
+    start_at = time.monotonic() + delay
     workers = []
     for group in groups:
         receiver, sender = ctx.Pipe(duplex=False)

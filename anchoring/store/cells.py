@@ -21,7 +21,7 @@ from typing import Final
 
 from anchoring.model import Anchor
 from anchoring.store.query import Field
-from anchoring.store.sorted_keys import SortedKeys
+from anchoring.store.sorted_keys import SortedKeys, SortKey
 
 CellKey = tuple[str, str, str, str, str, str, str, tuple[str, ...]]
 """category, synset, colour, size, location, room, state, hypernyms (unique, in order)."""
@@ -60,13 +60,31 @@ def key_entries(key: CellKey) -> Iterator[tuple[Field, str]]:
 
 
 class Cell:
-    """The anchors of one description, in find order; compared by identity."""
+    """The anchors of one description, in find order; compared by identity.
 
-    __slots__ = ("key", "members")
+    ``size`` is ``len(members)``, kept as a plain attribute: sums over hundreds of cells
+    read it on every find.
+    """
+
+    __slots__ = ("key", "members", "size")
 
     def __init__(self, key: CellKey, members: SortedKeys | None = None) -> None:
         self.key = key
         self.members = members if members is not None else SortedKeys()
+        self.size = len(self.members)
+
+    def add(self, key: SortKey) -> None:
+        self.members.add(key)
+        self.size += 1
+
+    def remove(self, key: SortKey) -> None:
+        """Raises: KeyError: ``key`` is not a member."""
+        self.members.remove(key)
+        self.size -= 1
+
+    def reset(self, members: SortedKeys) -> None:
+        self.members = members
+        self.size = len(members)
 
     def values(self, field_: Field) -> tuple[str, ...]:
         """The cell's values of ``field_`` (one, or the hypernyms)."""
@@ -102,7 +120,7 @@ class CellTable:
 
     def discard_if_empty(self, cell: Cell) -> None:
         """Forget ``cell`` once its last anchor left."""
-        if cell.members or self._cells.get(cell.key) is not cell:
+        if cell.size or self._cells.get(cell.key) is not cell:
             return
         del self._cells[cell.key]
         for entry in key_entries(cell.key):
@@ -127,15 +145,19 @@ class CellTable:
 
 def total(cells: Iterable[Cell]) -> int:
     """How many anchors ``cells`` hold."""
-    return sum(len(cell.members) for cell in cells)
+    return sum(cell.size for cell in cells)
 
 
 def counts(cells: Iterable[Cell], field_: Field) -> Counter[str]:
     """How many anchors of ``cells`` have each value of ``field_`` (an anchor counts once
     per hypernym)."""
     out: Counter[str] = Counter()
+    if field_ is Field.HYPERNYM:
+        for cell in cells:
+            for value in cell.key[7]:
+                out[value] += cell.size
+        return out
+    position = _POSITION[field_]
     for cell in cells:
-        n = len(cell.members)
-        for value in cell.values(field_):
-            out[value] += n
+        out[cell.key[position]] += cell.size  # type: ignore[index]
     return out

@@ -197,16 +197,15 @@ class AnchorIndex:
         anchors = self._anchors
         return [anchors[key[1]] for key in keys], total
 
-    def _matching(self, constraints: list[Entry]) -> set[Cell]:
+    def _matching(self, constraints: tuple[Entry, ...]) -> set[Cell]:
         """The cells matching ``constraints`` (remembered for the next call on the same
         version: ``find`` with ``counts_by`` asks twice)."""
         self._ensure_order()
-        key = tuple(constraints)
         memo = self._matched
-        if memo is not None and memo[0] == self._version and memo[1] == key:
+        if memo is not None and memo[0] == self._version and memo[1] == constraints:
             return memo[2]
         cells = self._cells.matching(constraints)
-        self._matched = (self._version, key, cells)
+        self._matched = (self._version, constraints, cells)
         return cells
 
     def count(self, query: AnchorQuery) -> int:
@@ -326,7 +325,7 @@ class AnchorIndex:
         cell = self._cells.cell(cell_key_)
         self._cell_of[symbol] = cell
         if self._in_order:
-            cell.members.add(key)
+            cell.add(key)
             self._all.add(key)
             ordered = self._ordered
             for field_, value in key_entries(cell_key_):
@@ -337,7 +336,7 @@ class AnchorIndex:
 
     def _unlink(self, key: SortKey, cell: Cell) -> None:
         if self._in_order:
-            cell.members.remove(key)
+            cell.remove(key)
             self._all.remove(key)
             ordered = self._ordered
             for field_, value in key_entries(cell.key):
@@ -359,8 +358,8 @@ class AnchorIndex:
             return
         cell = self._cells.cell(new_cell)
         self._cell_of[symbol] = cell
-        old_cell.members.remove(key)
-        cell.members.add(key)
+        old_cell.remove(key)
+        cell.add(key)
         old_entries = set(key_entries(old_cell.key))
         new_entries = set(key_entries(new_cell))
         ordered = self._ordered
@@ -391,11 +390,11 @@ class AnchorIndex:
         for cell in list(self._cells):
             ordered = members.get(cell)
             if not ordered:
-                cell.members = SortedKeys()
+                cell.reset(SortedKeys())
                 self._cells.discard_if_empty(cell)
                 continue
             ordered.sort()
-            cell.members = SortedKeys.from_sorted(ordered)
+            cell.reset(SortedKeys.from_sorted(ordered))
             everything.extend(ordered)
             for entry in key_entries(cell.key):
                 postings[entry].extend(ordered)

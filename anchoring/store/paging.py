@@ -56,7 +56,7 @@ def page_keys(
     if m == total:
         return driver.slice(start, want)
     walk = WALK_KEY * min(m, want * m / total)
-    held = sum(min(want, len(cell.members)) for cell in cells) if len(cells) < 64 else total
+    held = sum(min(want, cell.size) for cell in cells) if len(cells) < 64 else total
     merge = MERGE_CELL * len(cells) + MERGE_KEY * min(held, len(cells) * want)
     if walk <= merge:
         return _walk(driver, cells, cell_of, start, want)

@@ -2,9 +2,8 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from enum import StrEnum
-from typing import Final
 
 
 class Field(StrEnum):
@@ -39,9 +38,32 @@ class AnchorQuery:
     hypernym: str | None = None
     limit: int | None = None
     offset: int = 0
+    # Read several times per search: computed once (not part of equality or the hash).
+    _constraints: tuple[tuple[Field, str], ...] = field(
+        init=False, repr=False, compare=False, default=()
+    )
 
-    def constraints(self) -> list[tuple[Field, str]]:
-        return [(f, v) for f, name in _FIELDS if (v := getattr(self, name)) is not None]
+    def __post_init__(self) -> None:
+        # Spelled out: a loop over the fields with getattr costs more than the search.
+        c: list[tuple[Field, str]] = []
+        if self.category is not None:
+            c.append((Field.CATEGORY, self.category))
+        if self.synset is not None:
+            c.append((Field.SYNSET, self.synset))
+        if self.color is not None:
+            c.append((Field.COLOR, self.color))
+        if self.size is not None:
+            c.append((Field.SIZE, self.size))
+        if self.location is not None:
+            c.append((Field.LOCATION, self.location))
+        if self.room is not None:
+            c.append((Field.ROOM, self.room))
+        if self.state is not None:
+            c.append((Field.STATE, self.state))
+        if self.hypernym is not None:
+            c.append((Field.HYPERNYM, self.hypernym))
+        object.__setattr__(self, "_constraints", tuple(c))
 
-
-_FIELDS: Final = tuple((f, f.value) for f in Field)
+    def constraints(self) -> tuple[tuple[Field, str], ...]:
+        """The (field, value) pairs the query constrains, in :class:`Field` order."""
+        return self._constraints

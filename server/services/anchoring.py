@@ -47,16 +47,25 @@ def make_query(
     """
     fields: dict[str, str] = {}
     for name, value in filters.items():
-        if not value:
-            continue
-        if name in _SYMBOL_FILTERS:
-            fields[_SYMBOL_FILTERS[name]] = normalize_category(value)
-        else:
-            fields[name] = value.strip().lower()
+        if value:
+            fields[_FILTER_FIELDS[name]] = filter_value(name, value)
     return AnchorQuery(**fields, limit=limit, offset=offset)
 
 
-_SYMBOL_FILTERS: Final = {"class": "category", "location": "location", "room": "room"}
+def filter_value(name: str, value: str) -> str:
+    """One filter value as the store writes it (``name`` is a wire filter name).
+
+    Raises:
+        InvalidAnchorError: a class, location or room name cannot be a symbol.
+    """
+    if name in _SYMBOL_FILTERS:
+        return normalize_category(value)
+    return value.strip().lower()
+
+
+_SYMBOL_FILTERS: Final = frozenset(("class", "location", "room"))
+_FILTER_FIELDS: Final = {name: "category" if name == "class" else name for name in FIND_ARGS}
+_MEMO: Final = 4096  # remembered validated queries, and normalised filter values
 
 
 class AnchoringServices:
@@ -72,6 +81,7 @@ class AnchoringServices:
         self.summaries = summaries or SummaryCache()
         self.lemmas = lemmas or (lambda synset, category: [(category, None)])
         self._queries: dict[tuple[tuple[str, Any], ...], AnchorQuery] = {}
+        self._values: dict[tuple[str, str], str] = {}
 
     def register(self, hub: Hub) -> None:
         hub.register_service("/anchoring/find", "anchoring_msgs/Find", self.find)
@@ -118,12 +128,28 @@ class AnchoringServices:
         if query is not None:
             return query
         check_keys(args, _FIND_KEYS)
-        filters = {name: opt_str(args, name) for name in FIND_ARGS if name in args}
+        fields: dict[str, str] = {}
+        known = self._values
+        for name, raw in args.items():
+            field_name = _FILTER_FIELDS.get(name)
+            if field_name is None:
+                continue
+            # Filter values come from a small vocabulary: normalise each once.
+            value = known.get((name, raw)) if type(raw) is str else None
+            if value is None:
+                text = opt_str(args, name)
+                value = filter_value(name, text) if text else ""
+                if type(raw) is str:
+                    if len(known) >= _MEMO:
+                        known.clear()
+                    known[(name, raw)] = value
+            if value:
+                fields[field_name] = value
         limit = opt_int(args, "limit", default=DEFAULT_LIMIT, low=1, high=MAX_LIMIT)
         offset = opt_int(args, "offset", default=0, low=0, high=10**9) or 0
-        query = make_query(filters, limit=limit, offset=offset)
+        query = AnchorQuery(**fields, limit=limit, offset=offset)
         if key is not None:
-            if len(self._queries) >= 4096:
+            if len(self._queries) >= _MEMO:
                 self._queries.clear()
             self._queries[key] = query
         return query
