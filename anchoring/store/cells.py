@@ -21,10 +21,15 @@ from typing import Final
 
 from anchoring.model import Anchor
 from anchoring.store.query import Field
-from anchoring.store.sorted_keys import SortedKeys, SortKey
+from anchoring.store.sorted_keys import SortedKeys
 
 CellKey = tuple[str, str, str, str, str, str, str, tuple[str, ...]]
 """category, synset, colour, size, location, room, state, hypernyms (unique, in order)."""
+
+AnchorKey = tuple[float, str, "Cell"]
+"""An anchor's place in find order, ``(-last_seen, symbol, cell)``: most recently seen
+first, ties broken by symbol (unique, so the cell is never compared). The cell rides along
+so that a walk over a posting tests a key against a query's cells without a look-up."""
 
 _POSITION: Final = {
     Field.CATEGORY: 0,
@@ -68,21 +73,21 @@ class Cell:
 
     __slots__ = ("key", "members", "size")
 
-    def __init__(self, key: CellKey, members: SortedKeys | None = None) -> None:
+    def __init__(self, key: CellKey) -> None:
         self.key = key
-        self.members = members if members is not None else SortedKeys()
-        self.size = len(self.members)
+        self.members: SortedKeys[AnchorKey] = SortedKeys()
+        self.size = 0
 
-    def add(self, key: SortKey) -> None:
+    def add(self, key: AnchorKey) -> None:
         self.members.add(key)
         self.size += 1
 
-    def remove(self, key: SortKey) -> None:
+    def remove(self, key: AnchorKey) -> None:
         """Raises: KeyError: ``key`` is not a member."""
         self.members.remove(key)
         self.size -= 1
 
-    def reset(self, members: SortedKeys) -> None:
+    def reset(self, members: SortedKeys[AnchorKey]) -> None:
         self.members = members
         self.size = len(members)
 

@@ -30,10 +30,10 @@ from typing import Final
 
 from anchoring.model import Anchor, Description
 from anchoring.store import cells as cell_counts
-from anchoring.store.cells import Cell, CellKey, CellTable, cell_key, key_entries
+from anchoring.store.cells import AnchorKey, Cell, CellKey, CellTable, cell_key, key_entries
 from anchoring.store.paging import page_keys
 from anchoring.store.query import AnchorQuery, Field
-from anchoring.store.sorted_keys import SortedKeys, SortKey
+from anchoring.store.sorted_keys import SortedKeys
 
 __all__ = ["AnchorIndex", "AnchorQuery", "CategoryInfo", "Field", "VolumeStatistics"]
 
@@ -96,11 +96,10 @@ class AnchorIndex:
     def __init__(self) -> None:
         self._anchors: dict[str, Anchor] = {}
         self._aliases: dict[str, str] = {}
-        self._keys: dict[str, SortKey] = {}  # symbol → its place in find order
-        self._cell_of: dict[str, Cell] = {}
+        self._keys: dict[str, AnchorKey] = {}  # symbol → its place in find order and cell
         self._cells = CellTable()
-        self._ordered: dict[Field, dict[str, SortedKeys]] = {f: {} for f in Field}
-        self._all = SortedKeys()
+        self._ordered: dict[Field, dict[str, SortedKeys[AnchorKey]]] = {f: {} for f in Field}
+        self._all: SortedKeys[AnchorKey] = SortedKeys()
         # False while a bulk load defers the ordered lists (postings and cell members):
         # they are then rebuilt at once, by sorting, before the next read.
         self._in_order = True
@@ -193,7 +192,7 @@ class AnchorIndex:
             if not total:
                 return [], 0
             driver = min((self._ordered[f][v] for f, v in constraints), key=len)
-            keys = page_keys(driver, cells, self._cell_of, total=total, start=start, stop=stop)
+            keys = page_keys(driver, cells, total=total, start=start, stop=stop)
         anchors = self._anchors
         return [anchors[key[1]] for key in keys], total
 
@@ -261,20 +260,23 @@ class AnchorIndex:
         """Insert or replace ``anchor``; return the anchor it replaced, if any."""
         symbol = anchor.symbol
         old = self._anchors.get(symbol)
-        key = sort_key(anchor)
-        new_cell = cell_key(anchor)
+        cell = self._cells.cell(cell_key(anchor))
+        key: AnchorKey = (_order_time(anchor), symbol, cell)
         self._version += 1
-        self._forget_results(new_cell)
+        self._forget_results(cell.key)
+        self._anchors[symbol] = anchor
         if old is None:
-            self._anchors[symbol] = anchor
-            self._link(symbol, key, new_cell)
+            self._link(key)
         else:
-            old_cell = self._cell_of[symbol]
-            self._forget_results(old_cell.key)
-            self._anchors[symbol] = anchor
             old_key = self._keys[symbol]
-            if old_key != key or old_cell.key != new_cell:
-                self._move(symbol, old_key, old_cell, key, new_cell)
+            if old_key[2] is not cell:
+                self._forget_results(old_key[2].key)
+            # Seen at the same time, with the same description: every list stays as it is.
+            if old_key[0] != key[0] or old_key[2] is not cell:
+                self._unlink(old_key)
+                self._link(key)
+                # Only now: the cell left empty may be the one just filled again.
+                self._discard_if_empty(old_key[2])
             self._account(old, -1)
         self._account(anchor, +1)
         for alias in anchor.merged:
@@ -295,10 +297,10 @@ class AnchorIndex:
         old = self._anchors.pop(symbol, None)
         if old is not None:
             self._version += 1
-            cell = self._cell_of.pop(symbol)
             key = self._keys.pop(symbol)
-            self._forget_results(cell.key)
-            self._unlink(key, cell)
+            self._forget_results(key[2].key)
+            self._unlink(key)
+            self._discard_if_empty(key[2])
             self._account(old, -1)
         for alias, target in list(self._aliases.items()):
             if target == symbol:
@@ -320,60 +322,39 @@ class AnchorIndex:
         finally:
             self._ensure_order()
 
-    def _link(self, symbol: str, key: SortKey, cell_key_: CellKey) -> None:
-        self._keys[symbol] = key
-        cell = self._cells.cell(cell_key_)
-        self._cell_of[symbol] = cell
-        if self._in_order:
-            cell.add(key)
-            self._all.add(key)
-            ordered = self._ordered
-            for field_, value in key_entries(cell_key_):
-                posting = ordered[field_].get(value)
-                if posting is None:
-                    posting = ordered[field_][value] = SortedKeys()
-                posting.add(key)
-
-    def _unlink(self, key: SortKey, cell: Cell) -> None:
-        if self._in_order:
-            cell.remove(key)
-            self._all.remove(key)
-            ordered = self._ordered
-            for field_, value in key_entries(cell.key):
-                posting = ordered[field_][value]
-                posting.remove(key)
-                if not posting:
-                    del ordered[field_][value]
-            self._cells.discard_if_empty(cell)
-
-    def _move(
-        self, symbol: str, old_key: SortKey, old_cell: Cell, key: SortKey, new_cell: CellKey
-    ) -> None:
-        """Move an anchor to its new place: a posting it stays in is touched only when its
-        place in find order changed."""
-        if not self._in_order or old_key != key:
-            self._keys.pop(symbol)
-            self._unlink(old_key, old_cell)
-            self._link(symbol, key, new_cell)
+    def _link(self, key: AnchorKey) -> None:
+        self._keys[key[1]] = key
+        if not self._in_order:
             return
-        cell = self._cells.cell(new_cell)
-        self._cell_of[symbol] = cell
-        old_cell.remove(key)
+        cell = key[2]
         cell.add(key)
-        old_entries = set(key_entries(old_cell.key))
-        new_entries = set(key_entries(new_cell))
+        self._all.add(key)
         ordered = self._ordered
-        for field_, value in old_entries - new_entries:
+        for field_, value in key_entries(cell.key):
+            posting = ordered[field_].get(value)
+            if posting is None:
+                posting = ordered[field_][value] = SortedKeys()
+            posting.add(key)
+
+    def _unlink(self, key: AnchorKey) -> None:
+        """Take ``key`` out of every ordered list (the caller drops it from ``_keys`` and
+        discards its cell if that is left empty)."""
+        if not self._in_order:
+            return
+        cell = key[2]
+        cell.remove(key)
+        self._all.remove(key)
+        ordered = self._ordered
+        for field_, value in key_entries(cell.key):
             posting = ordered[field_][value]
             posting.remove(key)
             if not posting:
                 del ordered[field_][value]
-        for field_, value in new_entries - old_entries:
-            joined = ordered[field_].get(value)
-            if joined is None:
-                joined = ordered[field_][value] = SortedKeys()
-            joined.add(key)
-        self._cells.discard_if_empty(old_cell)
+
+    def _discard_if_empty(self, cell: Cell) -> None:
+        # During a bulk load cell sizes are not kept: the rebuild drops the empty cells.
+        if self._in_order:
+            self._cells.discard_if_empty(cell)
 
     def _ensure_order(self) -> None:
         """Rebuild the ordered lists after a bulk load: each cell's members sorted once,
@@ -381,12 +362,11 @@ class AnchorIndex:
         sort merges in linear time)."""
         if self._in_order:
             return
-        members: dict[Cell, list[SortKey]] = defaultdict(list)
-        keys, cell_of = self._keys, self._cell_of
-        for symbol, key in keys.items():
-            members[cell_of[symbol]].append(key)
-        postings: dict[Entry, list[SortKey]] = defaultdict(list)
-        everything: list[SortKey] = []
+        members: dict[Cell, list[AnchorKey]] = defaultdict(list)
+        for key in self._keys.values():
+            members[key[2]].append(key)
+        postings: dict[Entry, list[AnchorKey]] = defaultdict(list)
+        everything: list[AnchorKey] = []
         for cell in list(self._cells):
             ordered = members.get(cell)
             if not ordered:
@@ -447,8 +427,8 @@ class AnchorIndex:
 _EMPTY: Final[frozenset[str]] = frozenset()
 
 
-def sort_key(anchor: Anchor) -> SortKey:
-    """The place of ``anchor`` in find order; a ``NaN`` time sorts as the oldest (it must
-    compare equal to itself, or its key could not be found again)."""
+def _order_time(anchor: Anchor) -> float:
+    """The first element of an anchor's key (most recent first); a ``NaN`` time sorts as
+    the oldest (it must compare equal to itself, or its key could not be found again)."""
     t = anchor.last_seen
-    return (math.inf if math.isnan(t) else -t, anchor.symbol)
+    return math.inf if math.isnan(t) else -t

@@ -18,17 +18,17 @@ from __future__ import annotations
 from bisect import bisect_left, insort
 from collections.abc import Iterable, Iterator
 from itertools import chain, islice
-from typing import Final
+from typing import Any, Final, Generic, TypeVar
 
-SortKey = tuple[float, str]
-"""An anchor's place in find order: ``(-last_seen, symbol)`` (most recently seen first,
-ties broken by symbol)."""
+K = TypeVar("K", bound=tuple[Any, ...])
+"""A key: a tuple whose leading elements already make it unique (the rest is payload that
+is never compared)."""
 
 BLOCK: Final = 512
 
 
-class SortedKeys:
-    """Unique :data:`SortKey` values in ascending order.
+class SortedKeys(Generic[K]):
+    """Unique keys in ascending order.
 
     Args:
         keys: the initial keys, in any order.
@@ -36,21 +36,21 @@ class SortedKeys:
 
     __slots__ = ("_blocks", "_len", "_maxes")
 
-    def __init__(self, keys: Iterable[SortKey] = ()) -> None:
-        self._blocks: list[list[SortKey]] = []
-        self._maxes: list[SortKey] = []
+    def __init__(self, keys: Iterable[K] = ()) -> None:
+        self._blocks: list[list[K]] = []
+        self._maxes: list[K] = []
         self._len = 0
         self._fill(sorted(keys))
 
     @classmethod
-    def from_sorted(cls, keys: list[SortKey]) -> SortedKeys:
+    def from_sorted(cls, keys: list[K]) -> SortedKeys[K]:
         """Keys already in ascending order, without duplicates (not checked: the caller
         built them by one sort of the whole working set)."""
-        out = cls()
+        out: SortedKeys[K] = cls()
         out._fill(keys)
         return out
 
-    def _fill(self, ordered: list[SortKey]) -> None:
+    def _fill(self, ordered: list[K]) -> None:
         self._blocks = [ordered[i : i + BLOCK] for i in range(0, len(ordered), BLOCK)]
         self._maxes = [block[-1] for block in self._blocks]
         self._len = len(ordered)
@@ -61,7 +61,7 @@ class SortedKeys:
     def __bool__(self) -> bool:
         return self._len > 0
 
-    def __iter__(self) -> Iterator[SortKey]:
+    def __iter__(self) -> Iterator[K]:
         return chain.from_iterable(self._blocks)
 
     def __contains__(self, key: object) -> bool:
@@ -74,7 +74,7 @@ class SortedKeys:
         j = bisect_left(block, key)
         return block[j] == key
 
-    def add(self, key: SortKey) -> None:
+    def add(self, key: K) -> None:
         """Insert ``key`` (which must not be present)."""
         maxes = self._maxes
         if not maxes:
@@ -96,7 +96,7 @@ class SortedKeys:
             self._blocks[i : i + 1] = [block[:BLOCK], block[BLOCK:]]
             maxes[i : i + 1] = [block[BLOCK - 1], block[-1]]
 
-    def remove(self, key: SortKey) -> None:
+    def remove(self, key: K) -> None:
         """Delete ``key``.
 
         Raises:
@@ -135,18 +135,19 @@ class SortedKeys:
             self._blocks[i : i + 2] = [merged]
             self._maxes[i : i + 2] = [merged[-1]]
 
-    def iter_from(self, start: int) -> Iterator[SortKey]:
+    def iter_from(self, start: int) -> Iterator[K]:
         """The keys from position ``start`` (0 = the smallest) on."""
         if start <= 0:
             return iter(self)
         blocks = self._blocks
         for b, block in enumerate(blocks):
             if start < len(block):
-                return chain(islice(block, start, None), chain.from_iterable(blocks[b + 1 :]))
+                rest = islice(blocks, b + 1, None)  # not blocks[b + 1 :]: that copies the list
+                return chain(islice(block, start, None), chain.from_iterable(rest))
             start -= len(block)
         return iter(())
 
-    def slice(self, start: int, stop: int | None) -> list[SortKey]:
+    def slice(self, start: int, stop: int | None) -> list[K]:
         """The keys at positions ``start`` to ``stop`` (exclusive; ``None``: the end)."""
         if stop is not None and stop <= start:
             return []
