@@ -8,6 +8,8 @@ from __future__ import annotations
 
 from typing import Any
 
+import orjson
+
 from anchoring.model import Anchor, Observation, Vec3
 from anchoring.store import AnchorChange
 from anchoring.tracking.belief import tracking_summary
@@ -74,10 +76,17 @@ def anchor_detail(
 
 class SummaryCache:
     """Summaries of unchanged anchors are built once: the working set's anchors are
-    immutable, so a cached summary is valid while the index holds the same object."""
+    immutable, so a cached summary is valid while the index holds the same object.
 
-    def __init__(self) -> None:
+    Args:
+        max_encoded: how many encoded summaries (:meth:`encoded`) are kept; past that the
+            cache starts again empty (a million anchors' would take half a gigabyte).
+    """
+
+    def __init__(self, max_encoded: int = 1 << 18) -> None:
         self._cache: dict[str, tuple[Anchor, dict[str, Any]]] = {}
+        self._encoded: dict[str, tuple[Anchor, orjson.Fragment]] = {}
+        self._max_encoded = max_encoded
 
     def get(self, anchor: Anchor) -> dict[str, Any]:
         hit = self._cache.get(anchor.symbol)
@@ -87,8 +96,26 @@ class SummaryCache:
         self._cache[anchor.symbol] = (anchor, summary)
         return summary
 
+    def encoded(self, anchor: Anchor) -> orjson.Fragment:
+        """The summary as JSON text, to be embedded as it is in a reply that orjson encodes
+        (``/anchoring/find``): one contiguous copy per anchor instead of a walk over a dict
+        of fifteen objects scattered in memory, which is what a large anchor space costs.
+        """
+        hit = self._encoded.get(anchor.symbol)
+        if hit is not None and hit[0] is anchor:
+            return hit[1]
+        cached = self._cache.get(anchor.symbol)
+        fresh = cached is not None and cached[0] is anchor
+        summary = cached[1] if cached is not None and fresh else anchor_summary(anchor)
+        fragment = orjson.Fragment(orjson.dumps(summary, option=orjson.OPT_SERIALIZE_NUMPY))
+        if len(self._encoded) >= self._max_encoded:
+            self._encoded.clear()
+        self._encoded[anchor.symbol] = (anchor, fragment)
+        return fragment
+
     def forget(self, symbol: str) -> None:
         self._cache.pop(symbol, None)
+        self._encoded.pop(symbol, None)
 
 
 def change_message(change: AnchorChange, cache: SummaryCache | None = None) -> dict[str, Any]:

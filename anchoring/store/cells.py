@@ -26,10 +26,13 @@ from anchoring.store.sorted_keys import SortedKeys
 CellKey = tuple[str, str, str, str, str, str, str, tuple[str, ...]]
 """category, synset, colour, size, location, room, state, hypernyms (unique, in order)."""
 
-AnchorKey = tuple[float, str, "Cell"]
-"""An anchor's place in find order, ``(-last_seen, symbol, cell)``: most recently seen
-first, ties broken by symbol (unique, so the cell is never compared). The cell rides along
-so that a walk over a posting tests a key against a query's cells without a look-up."""
+AnchorKey = tuple[float, str, "Cell", Anchor]
+"""An anchor's place in find order, ``(-last_seen, symbol, cell, anchor)``: most recently
+seen first, ties broken by symbol (unique, so the rest is never compared). The cell and the
+anchor ride along: a walk over a posting tests a key against a query's cells, and a page
+gives its anchors, without a look-up by symbol (in a large working set each look-up is a
+few cache misses, and they were the larger part of a find)."""
+
 
 _POSITION: Final = {
     Field.CATEGORY: 0,

@@ -109,7 +109,7 @@ class AnchorIndex:
         # none): only an anchor with that field value can match it, so a write checks the
         # queries filed under the anchor's own values instead of clearing them all.
         self._results: dict[AnchorQuery, tuple[list[Anchor], int]] = {}
-        self._filed: dict[Entry, set[AnchorQuery]] = defaultdict(set)
+        self._filed: dict[Entry, dict[AnchorQuery, tuple[Entry, ...]]] = defaultdict(dict)
         self._matched: tuple[int, tuple[Entry, ...], set[Cell]] | None = None
         self._version = 0
         self._category_synset: dict[str, str] = {}
@@ -164,18 +164,19 @@ class AnchorIndex:
         hit = self._results.get(query)
         if hit is not None:
             return hit
-        result = self._search(query)
+        constraints = query.constraints()
+        result = self._search(query, constraints)
         if len(self._results) >= _RESULT_CACHE:
             self._results.clear()
             self._filed.clear()
         self._results[query] = result
-        constraints = query.constraints()
-        self._filed[constraints[0] if constraints else _ALL].add(query)
+        self._filed[constraints[0] if constraints else _ALL][query] = constraints
         return result
 
-    def _search(self, query: AnchorQuery) -> tuple[list[Anchor], int]:
+    def _search(
+        self, query: AnchorQuery, constraints: tuple[Entry, ...]
+    ) -> tuple[list[Anchor], int]:
         self._ensure_order()
-        constraints = query.constraints()
         start = query.offset
         stop = None if query.limit is None else start + query.limit
         if not constraints:
@@ -193,8 +194,7 @@ class AnchorIndex:
                 return [], 0
             driver = min((self._ordered[f][v] for f, v in constraints), key=len)
             keys = page_keys(driver, cells, total=total, start=start, stop=stop)
-        anchors = self._anchors
-        return [anchors[key[1]] for key in keys], total
+        return [key[3] for key in keys], total
 
     def _matching(self, constraints: tuple[Entry, ...]) -> set[Cell]:
         """The cells matching ``constraints`` (remembered for the next call on the same
@@ -261,7 +261,7 @@ class AnchorIndex:
         symbol = anchor.symbol
         old = self._anchors.get(symbol)
         cell = self._cells.cell(cell_key(anchor))
-        key: AnchorKey = (_order_time(anchor), symbol, cell)
+        key: AnchorKey = (_order_time(anchor), symbol, cell, anchor)
         self._version += 1
         self._forget_results(cell.key)
         self._anchors[symbol] = anchor
@@ -271,12 +271,10 @@ class AnchorIndex:
             old_key = self._keys[symbol]
             if old_key[2] is not cell:
                 self._forget_results(old_key[2].key)
-            # Seen at the same time, with the same description: every list stays as it is.
-            if old_key[0] != key[0] or old_key[2] is not cell:
-                self._unlink(old_key)
-                self._link(key)
-                # Only now: the cell left empty may be the one just filled again.
-                self._discard_if_empty(old_key[2])
+            self._unlink(old_key)
+            self._link(key)
+            # Only now: the cell left empty may be the one just filled again.
+            self._discard_if_empty(old_key[2])
             self._account(old, -1)
         self._account(anchor, +1)
         for alias in anchor.merged:
@@ -398,9 +396,9 @@ class AnchorIndex:
             if not queries:
                 continue
             # A query matches when every one of its constraints is among the anchor's values.
-            stale = [q for q in queries if entries.issuperset(q.constraints())]
+            stale = [q for q, wanted in queries.items() if entries.issuperset(wanted)]
             for query in stale:
-                queries.discard(query)
+                del queries[query]
                 del self._results[query]
             if not queries:
                 del filed[key]

@@ -251,7 +251,9 @@ class MongoLog:
             StoreUnavailableError: the database is unreachable.
         """
         query = {"_id": {"$gt": log_key(after)}} if after else {}
-        docs = await call(lambda: self._log.find(query, batch_size=500).to_list(None))
+        # A seeding commit of 250 anchors is a document of about 600 kB: a batch of 500 of
+        # them (298 MB) is past the 48 MB a reply may have, so the load failed at 100k.
+        docs = await call(lambda: self._log.find(query, batch_size=16).to_list(None))
         return self.decoder.decode_run(docs)
 
     async def compacted(self) -> int:

@@ -2,8 +2,8 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
 from enum import StrEnum
+from typing import NamedTuple
 
 
 class Field(StrEnum):
@@ -19,13 +19,15 @@ class Field(StrEnum):
     HYPERNYM = "hypernym"
 
 
-@dataclass(frozen=True, slots=True)
-class AnchorQuery:
+class AnchorQuery(NamedTuple):
     """A conjunctive query over the working set; ``None`` fields are unconstrained.
 
     ``hypernym`` matches anchors whose category has that synset on a hypernym path
     (filled by the semantic layer). Results are ordered most recently seen first, then
     by symbol, and paged by ``offset`` / ``limit``.
+
+    A named tuple rather than a frozen dataclass: a find makes one per call, and a frozen
+    dataclass of ten fields costs several times more to build than the search it asks for.
     """
 
     category: str | None = None
@@ -38,13 +40,10 @@ class AnchorQuery:
     hypernym: str | None = None
     limit: int | None = None
     offset: int = 0
-    # Read several times per search: computed once (not part of equality or the hash).
-    _constraints: tuple[tuple[Field, str], ...] = field(
-        init=False, repr=False, compare=False, default=()
-    )
 
-    def __post_init__(self) -> None:
-        # Spelled out: a loop over the fields with getattr costs more than the search.
+    def constraints(self) -> tuple[tuple[Field, str], ...]:
+        """The (field, value) pairs the query constrains, in :class:`Field` order."""
+        # Spelled out: a loop over the fields with getattr costs three times as much.
         c: list[tuple[Field, str]] = []
         if self.category is not None:
             c.append((Field.CATEGORY, self.category))
@@ -62,8 +61,4 @@ class AnchorQuery:
             c.append((Field.STATE, self.state))
         if self.hypernym is not None:
             c.append((Field.HYPERNYM, self.hypernym))
-        object.__setattr__(self, "_constraints", tuple(c))
-
-    def constraints(self) -> tuple[tuple[Field, str], ...]:
-        """The (field, value) pairs the query constrains, in :class:`Field` order."""
-        return self._constraints
+        return tuple(c)

@@ -151,5 +151,21 @@ class SortedKeys(Generic[K]):
         """The keys at positions ``start`` to ``stop`` (exclusive; ``None``: the end)."""
         if stop is not None and stop <= start:
             return []
-        keys = self.iter_from(start)
-        return list(keys if stop is None else islice(keys, stop - start))
+        need = None if stop is None else stop - start
+        out: list[K] = []
+        # List slices of whole blocks: no Python-level step per key.
+        for block in self._blocks:
+            n = len(block)
+            if start >= n:
+                start -= n
+                continue
+            if need is None:
+                out.extend(block[start:])
+            else:
+                part = block[start : start + need]
+                out.extend(part)
+                need -= len(part)
+                if not need:
+                    break
+            start = 0
+        return out

@@ -102,7 +102,8 @@ class AnchoringServices:
         query = self._query(args)
         index = self.store.index
         anchors, total = index.search(query)
-        summary = self.summaries.get
+        # Encoded summaries: the reply is JSON (or CBOR made from that JSON) either way.
+        summary = self.summaries.encoded
         values: dict[str, Any] = {"anchors": [summary(a) for a in anchors], "total": total}
         counts_by = args.get("counts_by")
         if counts_by:
