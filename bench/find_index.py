@@ -6,8 +6,8 @@
 In process, on a generated grocery space: the varied mix of :mod:`bench.find_mix` through
 ``AnchorIndex.search`` (page and ``total``) and ``AnchorIndex.facet`` (``counts_by``
 colour), grouped by the number of matches. The baseline, on the same index and queries,
-does what costs in proportion to the matches: it reads every match (the smallest posting,
-filtered by the query's cells), counts them and their colours, then sorts out the page.
+does what costs in proportion to the matches: it reads every match (``symbols`` of the
+query), counts them and their colours, then sorts out the page.
 First use (the first pass over the queries, right after the load) and warm (the same
 queries again) are reported apart. CPU time of this thread, so other load on the machine
 disturbs it less than wall time.
@@ -45,22 +45,13 @@ def ours(index: AnchorIndex, query: AnchorQuery) -> tuple[int, dict[str, int]]:
 
 
 def proportional(index: AnchorIndex, query: AnchorQuery) -> tuple[int, dict[str, int]]:
-    """Every match read: count, colours, then the page (what find did before cells)."""
-    constraints = query.constraints()
-    if not constraints:
-        matches = list(index._all)
-    else:
-        cells = index._matching(constraints)
-        driver = min((index._ordered[f].get(v) for f, v in constraints), key=_size)
-        matches = [k for k in driver or () if k[2] in cells]
-    colors = Counter(k[2].key[2] for k in matches)
+    """Every match read (what find did before cells): count, colours, then the page."""
+    anchors = [a for s in index.symbols(query) if (a := index.get(s)) is not None]
+    colors = Counter(a.color for a in anchors)
+    anchors.sort(key=lambda a: (-a.last_seen, a.symbol))
     stop = None if query.limit is None else query.offset + query.limit
-    _ = matches[query.offset : stop]
-    return len(matches), dict(sorted(colors.items(), key=lambda vn: (-vn[1], vn[0])))
-
-
-def _size(posting: Any) -> int:
-    return 0 if posting is None else len(posting)
+    _ = anchors[query.offset : stop]
+    return len(anchors), dict(sorted(colors.items(), key=lambda vn: (-vn[1], vn[0])))
 
 
 def _bucket(total: int) -> int:
@@ -95,7 +86,7 @@ def main(argv: list[str] | None = None) -> int:
     with tqdm(total=args.anchors, desc="generating anchors", unit="anchor") as bar:
         anchors = generate_anchors(args.anchors, seed=0, progress=lambda n: bar.update(n - bar.n))
     started = time.perf_counter()
-    index = AnchorIndex()
+    index = AnchorIndex(result_cache=0)  # every search computed, the warm pass too
     index.put_many(anchors)
     load_s = time.perf_counter() - started
     del anchors
@@ -103,9 +94,7 @@ def main(argv: list[str] | None = None) -> int:
     gc.freeze()  # as the server does after its load
     queries = [_query(a) for a in POOL[: args.queries]]
     first, answers = _time(ours, index, queries, "first use")
-    index._results.clear()  # warm: the same queries, computed again (not cache hits)
-    index._filed.clear()
-    warm, _ = _time(ours, index, queries, "warm")
+    warm, _ = _time(ours, index, queries, "warm")  # the same queries again, not cache hits
     base, expected = _time(proportional, index, queries, "baseline")
     if answers != expected:
         raise AssertionError("the index and the baseline disagree")
@@ -116,6 +105,7 @@ def main(argv: list[str] | None = None) -> int:
             continue
         upper = next((b for b in BUCKETS if b > bucket), None)
         label = f"{bucket:,}+" if upper is None else f"{bucket:,}-{upper - 1:,}"
+        label = "0" if bucket == 0 else label
         f = [first[i] for i in picks]
         w = [warm[i] for i in picks]
         b = [base[i] for i in picks]
@@ -129,7 +119,7 @@ def main(argv: list[str] | None = None) -> int:
         rows,
     )  # fmt: skip
     body += (
-        f"\n\n{args.anchors:,} generated anchors (seed 0) in {len(index._cells):,} cells, "
+        f"\n\n{args.anchors:,} generated anchors (seed 0) in {index.cells:,} cells, "
         f"loaded into the index in {load_s:.1f} s; the first {len(queries):,} calls of the "
         "bench.find mix (class, colour, size, location, limit, offset), each answered with "
         "its page, `total` and `counts_by` colour. Thread CPU time per query. The baseline "

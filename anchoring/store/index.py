@@ -91,9 +91,15 @@ class _Moments:
 
 
 class AnchorIndex:
-    """The working set: anchors by symbol, ordered postings, cells, merged-symbol aliases."""
+    """The working set: anchors by symbol, ordered postings, cells, merged-symbol aliases.
 
-    def __init__(self) -> None:
+    Args:
+        result_cache: how many search results are remembered (0: none, as benchmarks of
+            the search itself want).
+    """
+
+    def __init__(self, result_cache: int = _RESULT_CACHE) -> None:
+        self._result_cache = result_cache
         self._anchors: dict[str, Anchor] = {}
         self._aliases: dict[str, str] = {}
         self._keys: dict[str, AnchorKey] = {}  # symbol → its place in find order and cell
@@ -117,6 +123,12 @@ class AnchorIndex:
         self._log_volume = _Moments()
 
     # -- reads ---------------------------------------------------------------------------
+
+    @property
+    def cells(self) -> int:
+        """How many distinct descriptions (cells) the anchors have."""
+        self._ensure_order()
+        return len(self._cells)
 
     @property
     def version(self) -> int:
@@ -166,7 +178,9 @@ class AnchorIndex:
             return hit
         constraints = query.constraints()
         result = self._search(query, constraints)
-        if len(self._results) >= _RESULT_CACHE:
+        if not self._result_cache:
+            return result
+        if len(self._results) >= self._result_cache:
             self._results.clear()
             self._filed.clear()
         self._results[query] = result
