@@ -20,6 +20,9 @@ from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Final
 
+import numpy as np
+
+from semantic.closures import Closures, similarities
 from semantic.conceptnet.model import Edge, Rel, action_head
 from semantic.concepts import Role, SynsetRecord
 from semantic.ranking import (
@@ -31,9 +34,9 @@ from semantic.ranking import (
     Relation,
     _finish,
     _sorted,
+    closures_of,
 )
 from semantic.resolve import WordEntry
-from semantic.similarity import path_similarity
 
 GLOSS_SELF: Final = 0.7
 GLOSS_HYPERNYM: Final = 0.5
@@ -104,22 +107,28 @@ def verb_scores(
     lemmas: LemmaIndex,
     edges: Iterable[Edge],
     config: RankConfig,
+    closures: Closures | None = None,
 ) -> dict[str, RankedCategory]:
-    """Best evidence per category that it affords the verb of ``entry``."""
+    """Best evidence per category that it affords the verb of ``entry`` (the first
+    offered of equally strong ones).
+
+    ``closures`` are the distances of ``present`` (built here when not given).
+    """
     best: dict[str, RankedCategory] = {}
     verbs = dict(entry.verbs) or {entry.key: 1.0}
+    closures = closures if closures is not None else closures_of(present, records)
 
     def offer(item: RankedCategory) -> None:
         if _better(best.get(item.category), item):
             best[item.category] = item
 
-    for ref in present:
-        record = records.get(ref.synset)
-        if record is None:
-            continue
-        dist = record.distances()
-        for ev in entry.affords:
-            if ev.synset in dist:
+    # Per category, evidence is offered in the order: linked synsets, then glosses. Offers
+    # to different categories never compete, so each kind may go over all categories.
+    below = [closures.depth_below(ev.synset) >= 0 for ev in entry.affords]
+    for i in np.flatnonzero(np.any(below, axis=0)).tolist() if below else ():
+        ref = present[i]
+        for ev, under in zip(entry.affords, below, strict=True):
+            if under[i]:
                 offer(
                     RankedCategory(
                         ref.category,
@@ -130,7 +139,11 @@ def verb_scores(
                         f"{ev.source} {ev.synset}",
                     )
                 )
-        for node, d in dist.items():
+    for ref in present:
+        record = records.get(ref.synset)
+        if record is None:
+            continue
+        for node, d in record.distances().items():
             if d > 2:
                 continue
             node_record = records.get(node) if d else record
@@ -169,14 +182,14 @@ def verb_scores(
             )
     # Similarity to a linked synset only where nothing direct was found for a category.
     linked = [(records[e.synset], e) for e in entry.affords if e.synset in records]
-    for ref in present:
+    sims = [similarities(closures.lengths(target)) for target, _ in linked]
+    near = np.any([v >= config.similar_floor for v in sims], axis=0) if sims else ()
+    for i in np.flatnonzero(near & closures.has_record).tolist() if sims else ():
+        ref = present[i]
         if ref.category in best:
             continue
-        record = records.get(ref.synset)
-        if record is None:
-            continue
-        for target, ev in linked:
-            sim = path_similarity(target, record)
+        for (_, ev), sim_row in zip(linked, sims, strict=True):
+            sim = float(sim_row[i])
             if sim < config.similar_floor:
                 continue
             offer(
@@ -200,8 +213,10 @@ def rank_verb(
     lemmas: LemmaIndex,
     edges: Iterable[Edge],
     config: RankConfig | None = None,
+    closures: Closures | None = None,
 ) -> Ranking:
-    """Rank the present categories by how well they afford the verb."""
+    """Rank the present categories by how well they afford the verb (``closures``: as
+    for :func:`verb_scores`)."""
     config = config or RankConfig()
     label = entry.key.replace("_", " ")
     edges = list(edges)
@@ -209,7 +224,9 @@ def rank_verb(
         return Ranking(AnswerType.NONE, reason=f"unknown verb {label!r} (not in WordNet 3.0)")
     if not present:
         return Ranking(AnswerType.NONE, reason="the anchor space is empty", senses=entry.senses)
-    scores = verb_scores(entry, present, records, lemmas=lemmas, edges=edges, config=config)
+    scores = verb_scores(
+        entry, present, records, lemmas=lemmas, edges=edges, config=config, closures=closures
+    )
     direct = [r for r in scores.values() if r.relation is Relation.AFFORDS]
     if direct:
         # Objects of the action before instruments at equal evidence: "something to eat"

@@ -57,6 +57,7 @@ class AnchorView:
         self._key: frozenset[tuple[str, str]] = frozenset()
         self._recent: dict[str, tuple[str, ...]] = {}
         self._cached_in: dict[str, str] = {}  # symbol -> category whose list holds it
+        self.scanned = 0  # anchors visited to (re)build recent lists: the per-anchor work
 
     @property
     def index(self) -> AnchorIndex:
@@ -81,11 +82,14 @@ class AnchorView:
         """Up to ``count`` anchors of ``category``, most recently seen first."""
         index = self.index
         if count > self.depth:
-            return index.find(AnchorQuery(category=category, limit=count))
+            found = index.find(AnchorQuery(category=category, limit=count))
+            self.scanned += len(found)
+            return found
         symbols = self._recent.get(category)
         if symbols is None:
             posting = index.symbols(AnchorQuery(category=category))
             anchors = [a for s in posting if (a := index.get(s)) is not None]
+            self.scanned += len(anchors)
             top = heapq.nsmallest(self.depth, anchors, key=_recency)
             symbols = tuple(a.symbol for a in top)
             self._recent[category] = symbols

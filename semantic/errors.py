@@ -21,6 +21,10 @@ class WordNetUnavailableError(SemanticError):
     """No WordNet 3.0 corpus for NLTK was found, or its files cannot be read."""
 
 
+class LexiconError(SemanticError):
+    """A compiled lexicon file is unreadable, of another format, or inconsistent."""
+
+
 class OntologyStoreError(SemanticError):
     """The ontology collection in MongoDB cannot be read or written."""
 

@@ -26,7 +26,9 @@ import contextlib
 import logging
 from collections import OrderedDict
 from collections.abc import Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
+from enum import StrEnum
+from pathlib import Path
 from typing import Any, Final
 
 from anchoring.errors import AnchoringError
@@ -49,15 +51,18 @@ from semantic.answers import (
     SimilarityResult,
     phrase,
 )
+from semantic.closures import CategoryClosures
 from semantic.conceptnet.cache import ConceptNetCache
 from semantic.conceptnet.client import DEFAULT_URL, ConceptNetClient
 from semantic.conceptnet.model import Edge, Rel
 from semantic.concepts import Concept, SynsetRecord
-from semantic.errors import InvalidRequest, WordNetUnavailableError
+from semantic.errors import InvalidRequest, LexiconError, WordNetUnavailableError
+from semantic.lexicon import Lexicon
+from semantic.lexicon_cache import load_lexicon
 from semantic.ontology import Ontology
-from semantic.ranking import AnswerType, RankConfig, Ranking, rank_noun
+from semantic.ranking import AnswerType, RankConfig, Ranking, closures_of, rank_noun
 from semantic.resolve import SearchLimits, WordEntry
-from semantic.similarity import lowest_common_ancestors, path_length, path_similarity
+from semantic.similarity import Depths, lowest_common_ancestors, path_length, path_similarity
 from semantic.text import Rejection, WordForm, clean_word, looks_like_synset
 from semantic.wordnet import WordNet
 
@@ -80,7 +85,11 @@ class SemanticConfig:
         backfill_hypernyms: also fix the anchors loaded at start (a rewrite of every
             anchor without the field: slow on FerretDB; seed with :meth:`annotate`).
         hypernym_chunk: anchors per write batch when fixing the field.
-        preload_wordnet: load WordNet in the background at start.
+        lexicon: answer from the compiled lexicon (:mod:`semantic.lexicon`), read at start
+            from ``lexicon_dir`` (default ``<var>/cache/lexicon``) or compiled there once
+            from NLTK; without it a word's first request searches NLTK (slow).
+        lexicon_dir: where the lexicon file lives.
+        preload_wordnet: without a lexicon, load NLTK's WordNet in the background at start.
         conceptnet_online: ask the ConceptNet REST API (in the background) for verbs and
             nouns the cache does not know.
         conceptnet_url: the API root.
@@ -95,11 +104,46 @@ class SemanticConfig:
     maintain_hypernyms: bool = True
     backfill_hypernyms: bool = False
     hypernym_chunk: int = 8
+    lexicon: bool = True
+    lexicon_dir: Path | None = None
     preload_wordnet: bool = True
     conceptnet_online: bool = False
     conceptnet_url: str = DEFAULT_URL
     recent_depth: int = 100
     ranking_cache: int = 10000
+
+
+@dataclass(frozen=True, slots=True)
+class LayerCounters:
+    """Work done so far, for tests and benchmarks (differences over a request say what it
+    cost). ``nltk_*`` are NLTK's reader (calls and data-file reads); ``lexicon_*`` the
+    compiled lexicon's word lookups, Searches and records made; ``closure_queries`` the
+    vectorised path-length queries (one per query synset, never per category);
+    ``closure_builds`` the distance matrices built (one per set of categories);
+    ``anchors_scanned`` the anchors visited to pick candidates (never per request once a
+    category's recent anchors are known)."""
+
+    nltk_calls: int
+    nltk_file_reads: int
+    lexicon_lookups: int
+    lexicon_searches: int
+    records_built: int
+    closure_queries: int
+    closure_builds: int
+    anchors_scanned: int
+
+    def minus(self, other: LayerCounters) -> LayerCounters:
+        return LayerCounters(
+            *(getattr(self, f.name) - getattr(other, f.name) for f in fields(self))
+        )
+
+
+class SemanticState(StrEnum):
+    """What the layer can answer now (``/health`` shows it)."""
+
+    LOADING = "loading"  # the lexicon is being read (or compiled): answers may be slow
+    READY = "ready"  # any WordNet noun or verb is answered from memory
+    DEGRADED = "degraded"  # no lexicon: new words need NLTK, or the stored ontology only
 
 
 @dataclass(frozen=True, slots=True)
@@ -127,6 +171,9 @@ class SemanticLayer:
         self._client: ConceptNetClient | None = None
         self._rankings: OrderedDict[tuple[str | None, str | None], _Cached] = OrderedDict()
         self._lemma_index: tuple[int, LemmaIndex] | None = None
+        self._closure_matrix: tuple[int, CategoryClosures] | None = None
+        self._closure_queries = 0  # of matrices replaced since
+        self._closure_builds = 0
         self._ensured_version = -1
         self._hypernyms: dict[str, tuple[str, ...]] = {}
         self._pending: set[str] = set()
@@ -136,6 +183,9 @@ class SemanticLayer:
         self._tasks: set[asyncio.Task[Any]] = set()
         self._worker: asyncio.Task[None] | None = None
         self._started = False
+        self.lexicon: Lexicon | None = None
+        self.state = SemanticState.LOADING
+        self._ready = asyncio.Event()
 
     # -- lifecycle -------------------------------------------------------------------------
 
@@ -158,8 +208,10 @@ class SemanticLayer:
         if self.config.maintain_hypernyms:
             self.store.add_hook(self._fill_hypernyms)
         self._started = True
-        if self.config.preload_wordnet and not self.wordnet.loaded:
-            self._spawn(self._preload())
+        if self.config.lexicon:
+            self._spawn(self._load_lexicon())
+        else:
+            self._degrade()
         if self.config.maintain_hypernyms:
             self._worker = asyncio.create_task(self._hypernym_loop(), name="semantic-find")
             if self.config.backfill_hypernyms:
@@ -204,12 +256,59 @@ class SemanticLayer:
         self._tasks.add(task)
         task.add_done_callback(self._tasks.discard)
 
+    async def wait_ready(self) -> SemanticState:
+        """Wait until the lexicon is loaded (or known to be unavailable); return the state."""
+        await self._ready.wait()
+        return self.state
+
+    async def _load_lexicon(self) -> None:
+        ontology, _ = self._require()
+        try:
+            # A throwaway reader: compiling (first start only) loads every synset into it.
+            lexicon: Lexicon = await ontology.run_wordnet(
+                load_lexicon, self.wordnet.unloaded_copy(), self.config.lexicon_dir
+            )
+            self.lexicon = lexicon
+            ontology.lexicon = lexicon
+            await self.warm()
+            self.state = SemanticState.READY
+            self._ready.set()
+        except (WordNetUnavailableError, LexiconError, OSError) as exc:
+            log.warning("no WordNet lexicon (%s): new words need NLTK", exc)
+        finally:
+            if not self._ready.is_set():  # never leave wait_ready() hanging
+                self._degrade()
+
+    def _degrade(self) -> None:
+        self.state = SemanticState.DEGRADED
+        self._ready.set()
+        if self.config.preload_wordnet and not self.wordnet.loaded:
+            self._spawn(self._preload())
+
+    async def warm(self) -> None:
+        """Do now the per-category work of a first request: the categories' records, their
+        closure matrix and lemma index, and each category's most recent anchors (one pass
+        over the anchors). The server calls it once the anchor space is loaded."""
+        self.view.invalidate()
+        present = await self._present()
+        self._closures(present)
+        self._lemmas(present)
+        for ref in present.refs:
+            self.view.recent(ref.category, self.view.depth)
+
     async def _preload(self) -> None:
         assert self.ontology is not None
         try:
             await self.ontology.preload_wordnet()
         except WordNetUnavailableError as exc:
             log.warning("%s (answers come from the stored ontology only)", exc)
+
+    def noun_senses(self, word: str) -> list[str]:
+        """Noun senses of ``word``, most frequent first, from the lexicon (or a loaded
+        WordNet); empty when neither is there (never loads anything)."""
+        if self.lexicon is not None:
+            return self.lexicon.senses(word, "n")
+        return self.wordnet.senses(word, "n") if self.wordnet.loaded else []
 
     def _require(self) -> tuple[Ontology, ConceptNetCache]:
         if self.ontology is None or self.conceptnet is None or not self._started:
@@ -373,6 +472,33 @@ class SemanticLayer:
             self._lemma_index = (present.version, index)
         return self._lemma_index[1]
 
+    def _closures(self, present: PresentCategories) -> CategoryClosures:
+        """The categories' hypernym closures as one matrix, once per set of categories."""
+        ontology, _ = self._require()
+        if self._closure_matrix is None or self._closure_matrix[0] != present.version:
+            if self._closure_matrix is not None:
+                self._closure_queries += self._closure_matrix[1].queries
+            closures = closures_of(present.refs, ontology.records)
+            self._closure_matrix = (present.version, closures)
+            self._closure_builds += 1
+        return self._closure_matrix[1]
+
+    def counters(self) -> LayerCounters:
+        """The work counters (see :class:`LayerCounters`)."""
+        ontology = self.ontology
+        lexicon = self.lexicon
+        matrix = self._closure_matrix
+        return LayerCounters(
+            nltk_calls=self.wordnet.calls,
+            nltk_file_reads=self.wordnet.file_reads,
+            lexicon_lookups=lexicon.lookups if lexicon is not None else 0,
+            lexicon_searches=ontology.lexicon_searches if ontology is not None else 0,
+            records_built=lexicon.records_built if lexicon is not None else 0,
+            closure_queries=self._closure_queries + (matrix[1].queries if matrix else 0),
+            closure_builds=self._closure_builds,
+            anchors_scanned=self.view.scanned,
+        )
+
     # -- /semantic/request ---------------------------------------------------------------------
 
     def _limit(self, limit: object) -> int:
@@ -428,10 +554,13 @@ class SemanticLayer:
     ) -> Ranking:
         ontology, _ = self._require()
         records = ontology.records
+        closures = self._closures(present)
         noun_ranking = None
         if n is not None:
             noun_entry = await ontology.word(n.key, "n")
-            noun_ranking = rank_noun(noun_entry, present.refs, records, self.config.rank)
+            noun_ranking = rank_noun(
+                noun_entry, present.refs, records, self.config.rank, closures=closures
+            )
         if v is None:
             assert noun_ranking is not None
             return noun_ranking
@@ -439,12 +568,24 @@ class SemanticLayer:
         edges = await self._verb_edges(verb_entry)
         lemmas = self._lemmas(present)
         verb_ranking = rank_verb(
-            verb_entry, present.refs, records, lemmas=lemmas, edges=edges, config=self.config.rank
+            verb_entry,
+            present.refs,
+            records,
+            lemmas=lemmas,
+            edges=edges,
+            config=self.config.rank,
+            closures=closures,
         )
         if noun_ranking is None:
             return verb_ranking
         scores = verb_scores(
-            verb_entry, present.refs, records, lemmas=lemmas, edges=edges, config=self.config.rank
+            verb_entry,
+            present.refs,
+            records,
+            lemmas=lemmas,
+            edges=edges,
+            config=self.config.rank,
+            closures=closures,
         )
         return combine(
             noun_ranking,
@@ -642,7 +783,7 @@ class SemanticLayer:
                 "the words are of different parts of speech: no is-a path joins them",
             )
         x, y, length = best
-        lcas = lowest_common_ancestors([x, y], {n: r.depth for n, r in ontology.records.items()})
+        lcas = lowest_common_ancestors([x, y], Depths(ontology.records))
         await ontology.ensure(lcas[:1], ancestors=False)
         lcs = ontology.record(lcas[0]) if lcas else None
         return SimilarityResult(
@@ -680,7 +821,7 @@ class SemanticLayer:
                 return AncestorResult(shown, None, (), None, why)
             nouns = [x for x in senses if x.pos == "n"]
             sense_lists.append((nouns or senses)[:4])
-        depth_of = {n: r.depth for n, r in ontology.records.items()}
+        depth_of = Depths(ontology.records)
 
         def closeness(chosen: list[SynsetRecord]) -> tuple[int, int, str] | None:
             lcas = lowest_common_ancestors(chosen, depth_of)
@@ -750,6 +891,7 @@ class SemanticLayer:
                 lemmas=self._lemmas(present),
                 edges=edges,
                 config=self.config.rank,
+                closures=self._closures(present),
             )
             objects = [
                 AffordedObject(

@@ -9,8 +9,18 @@ reads by ``_id`` only, inserts in batches, no nested arrays, a timeout on every 
 * ``ontology_words``: one document per resolved word (``n:food``, ``v:eat``) with its senses,
   backoff levels, compounds and verb evidence.
 
-*Request* reads memory first, then these documents by ``_id``, and runs *Search*
-(:func:`semantic.resolve.search`, on the WordNet thread) only for what is in neither.
+With the compiled :class:`~semantic.lexicon.Lexicon` attached (the normal case), a word
+not in memory is resolved by a *Search* over the lexicon, in memory and in about a
+millisecond, and records come from it too: no database read, no NLTK. What goes to MongoDB
+then is the ontology of the anchor space: the records that :meth:`Ontology.ensure` brings
+in (categories anchored and their hypernym closure, written once); a Search's exploration
+is not written, since the lexicon recomputes it faster than a read.
+
+Without a lexicon (no WordNet corpus on this machine, or before it is loaded) *Request*
+reads memory first, then these documents by ``_id``, and runs *Search*
+(:func:`semantic.resolve.search`, on the WordNet thread) only for what is in neither, and
+writes what it found.
+
 Writes go behind: answers never wait for MongoDB; :meth:`Ontology.flush` waits for them.
 """
 
@@ -18,6 +28,7 @@ from __future__ import annotations
 
 import asyncio
 import contextlib
+import dataclasses
 import logging
 import warnings
 from collections.abc import Iterable
@@ -26,6 +37,7 @@ from typing import Any, Final
 
 from semantic.concepts import SynsetRecord
 from semantic.errors import OntologyStoreError
+from semantic.lexicon import Lexicon
 from semantic.resolve import SearchLimits, WordEntry, entry_id, search
 from semantic.wordnet import WordNet
 
@@ -45,10 +57,12 @@ _READ_CONCURRENCY: Final = 8
 
 
 class Ontology:
-    """Synset records and word entries, with MongoDB persistence and WordNet fallback.
+    """Synset records and word entries, with MongoDB persistence, the compiled lexicon
+    and a WordNet (NLTK) fallback.
 
-    ``db`` may be ``None`` (memory and WordNet only). Counters: ``db_reads`` (documents
-    asked for), ``searches`` (Search runs), and the WordNet's own ``calls``.
+    ``db`` may be ``None`` (memory, lexicon and WordNet only). Counters: ``db_reads``
+    (documents asked for), ``searches`` (Search runs on NLTK), ``lexicon_searches``
+    (Search runs on the lexicon), and the WordNet's and lexicon's own counters.
     """
 
     def __init__(
@@ -56,18 +70,24 @@ class Ontology:
         db: AsyncDatabase[dict[str, Any]] | None,
         wordnet: WordNet,
         limits: SearchLimits | None = None,
+        *,
+        lexicon: Lexicon | None = None,
     ) -> None:
         self.db = db
         self.wordnet = wordnet
         self.limits = limits or SearchLimits()
+        self.lexicon = lexicon
         self.records: dict[str, SynsetRecord] = {}
         self.words: dict[str, WordEntry] = {}
         self.db_reads = 0
         self.searches = 0
+        self.lexicon_searches = 0
         self._missing: set[tuple[str, str]] = set()  # (collection, _id) absent from MongoDB
         self._executor = ThreadPoolExecutor(1, thread_name_prefix="wordnet")
         self._inflight: dict[str, asyncio.Future[WordEntry]] = {}
         self._pending_records: dict[str, dict[str, Any]] = {}
+        self._persisted: set[str] = set()  # records known to be in MongoDB or queued
+        self._unchecked: set[str] = set()  # queued records that may already be stored
         self._pending_words: dict[str, dict[str, Any]] = {}
         self._wake = asyncio.Event()
         self._idle = asyncio.Event()
@@ -157,7 +177,28 @@ class Ontology:
         finally:
             del self._inflight[doc_id]
 
+    def word_now(self, key: str, pos: str) -> WordEntry | None:
+        """The resolved word from memory or the lexicon, without waiting for anything;
+        ``None`` when that needs MongoDB or NLTK (no lexicon attached)."""
+        doc_id = entry_id(key, pos)
+        entry = self.words.get(doc_id)
+        if entry is None and self.lexicon is not None:
+            entry = self._search_lexicon(self.lexicon, key, pos)
+            self.words[doc_id] = entry
+        return entry
+
+    def _search_lexicon(self, lexicon: Lexicon, key: str, pos: str) -> WordEntry:
+        self.lexicon_searches += 1
+        # Hyponyms were fetched ahead for categories anchored later; the lexicon has them.
+        limits = dataclasses.replace(self.limits, max_hyponyms=0)
+        entry, records = search(lexicon, key, pos, limits, self.records)
+        for record in records:
+            self.records.setdefault(record.name, record)
+        return entry
+
     async def _load_word(self, key: str, pos: str) -> WordEntry:
+        if self.lexicon is not None:
+            return self._search_lexicon(self.lexicon, key, pos)
         doc = await self._find_one(WORDS, entry_id(key, pos))
         if doc is not None:
             try:
@@ -171,7 +212,7 @@ class Ontology:
 
     async def _search(self, key: str, pos: str) -> WordEntry:
         self.searches += 1
-        known = set(self.records)
+        known = set(self.records)  # a copy: the dict may grow while the thread reads it
         found: tuple[WordEntry, list[SynsetRecord]] = await self.run_wordnet(
             search, self.wordnet, key, pos, self.limits, known
         )
@@ -184,7 +225,8 @@ class Ontology:
         return entry
 
     async def ensure(self, names: Iterable[str], *, ancestors: bool = True) -> None:
-        """Bring the records of ``names`` (and of their ancestors) into memory.
+        """Bring the records of ``names`` (and of their ancestors) into memory; they are
+        written to MongoDB once (this is the anchor space's own ontology).
 
         Raises:
             WordNetUnavailableError: a record is in neither memory nor MongoDB and WordNet
@@ -192,6 +234,9 @@ class Ontology:
             KeyError: a name is not a WordNet synset.
         """
         names = list(dict.fromkeys(names))
+        if self.lexicon is not None:
+            self._ensure_from_lexicon(self.lexicon, names, ancestors=ancestors)
+            return
         wanted = [n for n in names if n not in self.records]
         if wanted:
             await self._fetch_records(wanted)
@@ -206,6 +251,23 @@ class Ontology:
             }
             if more:
                 await self._fetch_records(sorted(more))
+
+    def _ensure_from_lexicon(self, lexicon: Lexicon, names: list[str], *, ancestors: bool) -> None:
+        """Raises: KeyError: a name is not a synset (nothing is added then)."""
+        wanted = [lexicon.record(n) for n in names]  # KeyError before anything changes
+        for record in wanted:
+            nodes = [record.name]
+            if ancestors:
+                nodes.extend(node for path in record.paths for node in path)
+            for node in nodes:
+                if node in self._persisted:
+                    continue
+                known = self.records.get(node)
+                if known is None:
+                    known = lexicon.record(node)
+                    self.records[node] = known
+                self._persisted.add(node)
+                self._queue_record(known, check=True)
 
     async def _fetch_records(self, names: list[str]) -> None:
         docs = await asyncio.gather(*(self._find_one(ONTOLOGY, n) for n in names))
@@ -228,6 +290,20 @@ class Ontology:
                     self.records[record.name] = record
                     self._queue_record(record)
 
+    async def _stored_ids(self, ids: list[str]) -> set[str]:
+        """Which of ``ids`` the ontology collection holds (one ``$in`` query: a scan on
+        FerretDB, so once per chunk, never per record).
+
+        Raises:
+            OntologyStoreError: the query failed (the chunk stays pending).
+        """
+        assert self.db is not None
+        try:
+            cursor = self.db[ONTOLOGY].find({"_id": {"$in": ids}}, {"_id": 1})
+            return {str(d["_id"]) async for d in cursor}
+        except mongo_errors.PyMongoError as exc:
+            raise OntologyStoreError(f"ontology read failed: {exc}") from exc
+
     async def _find_one(self, collection: str, doc_id: str) -> dict[str, Any] | None:
         if self.db is None or (collection, doc_id) in self._missing:
             return None
@@ -245,10 +321,14 @@ class Ontology:
 
     # -- writes (behind) ---------------------------------------------------------------------
 
-    def _queue_record(self, record: SynsetRecord) -> None:
+    def _queue_record(self, record: SynsetRecord, *, check: bool = False) -> None:
+        """``check``: the record may be stored already (taken from the lexicon without a
+        read); the writer asks MongoDB which of a chunk are, in one query."""
         if self.db is None:
             return
         self._pending_records[record.name] = record.to_doc()
+        if check:
+            self._unchecked.add(record.name)
         self._kick()
 
     def _queue_word(self, entry: WordEntry) -> None:
@@ -301,6 +381,16 @@ class Ontology:
             while pending:
                 ids = list(pending)[:INSERT_CHUNK]
                 docs = [pending[i] for i in ids]
+                if collection == ONTOLOGY and self._unchecked.intersection(ids):
+                    stored = await self._stored_ids(ids)
+                    self._unchecked.difference_update(ids)
+                    for i in stored:
+                        if pending.get(i) is not None:
+                            del pending[i]
+                    docs = [d for i, d in zip(ids, docs, strict=True) if i not in stored]
+                    ids = [i for i in ids if i not in stored]
+                    if not docs:
+                        continue
                 try:
                     await self.db[collection].insert_many(docs, ordered=False)
                 except mongo_errors.BulkWriteError as exc:

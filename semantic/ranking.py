@@ -28,9 +28,12 @@ from dataclasses import dataclass, field
 from enum import StrEnum
 from typing import Final
 
+import numpy as np
+
+from semantic.closures import CategoryClosures, Closures, closest, nearest_ancestor
 from semantic.concepts import Role, SynsetRecord
 from semantic.resolve import WordEntry
-from semantic.similarity import lowest_common_ancestors, path_similarity
+from semantic.similarity import Depths, lowest_common_ancestors
 
 # Ancestors that say nothing to a user: the top of the noun hierarchy and bare "artifact".
 TOO_GENERAL: Final = frozenset(
@@ -124,8 +127,7 @@ def _tie_and_ancestor(
     if len({r.synset for r in tied}) < 2:
         return tuple(r.category for r in tied), None
     tied_records = [records[r.synset] for r in tied if r.synset in records]
-    depth_of = {n: rec.depth for n, rec in records.items()}
-    lcas = lowest_common_ancestors(tied_records, depth_of)
+    lcas = lowest_common_ancestors(tied_records, Depths(records))
     ancestor = None
     for name in lcas:
         record = records.get(name)
@@ -143,43 +145,36 @@ def _sorted(ranked: Iterable[RankedCategory]) -> list[RankedCategory]:
     return sorted(ranked, key=lambda r: (-r.score, r.category))
 
 
-def _closest(
-    record: SynsetRecord, senses: Sequence[SynsetRecord]
-) -> tuple[float, SynsetRecord | None]:
-    best, which = 0.0, None
-    for sense in senses:
-        score = path_similarity(sense, record)
-        if score > best:
-            best, which = score, sense
-    return best, which
+def closures_of(
+    present: Sequence[CategoryRef], records: Mapping[str, SynsetRecord]
+) -> CategoryClosures:
+    """The distance matrix of ``present`` (callers that rank often keep it per set)."""
+    return CategoryClosures([ref.synset for ref in present], records)
 
 
 def _subsumed_by(
     present: Sequence[CategoryRef],
-    records: Mapping[str, SynsetRecord],
+    closures: Closures,
     senses: Sequence[SynsetRecord],
     skip: set[str],
     relation: Relation,
 ) -> tuple[list[RankedCategory], set[str]]:
+    """The categories some sense is a hypernym of (or equal to), scored by Eq. 6.1 on the
+    hypernym distance to the nearest such sense (the first of equally near ones)."""
     out: list[RankedCategory] = []
     used: set[str] = set()
-    for ref in present:
+    depths, which = nearest_ancestor(closures, [s.name for s in senses])
+    for i in np.flatnonzero(which >= 0).tolist():
+        ref = present[i]
         if ref.category in skip:
             continue
-        record = records.get(ref.synset)
-        if record is None:
-            continue
-        dist = record.distances()
-        best_d, best_s = None, None
-        for sense in senses:
-            d = dist.get(sense.name)
-            if d is not None and (best_d is None or d < best_d):
-                best_d, best_s = d, sense.name
-        if best_d is not None and best_s is not None:
-            used.add(best_s)
-            out.append(
-                RankedCategory(ref.category, ref.synset, 1.0 / (best_d + 1), relation, None, best_s)
+        best_s = senses[which[i]].name
+        used.add(best_s)
+        out.append(
+            RankedCategory(
+                ref.category, ref.synset, 1.0 / (int(depths[i]) + 1), relation, None, best_s
             )
+        )
     return out, used
 
 
@@ -224,9 +219,16 @@ def rank_noun(
     present: Sequence[CategoryRef],
     records: Mapping[str, SynsetRecord],
     config: RankConfig | None = None,
+    *,
+    closures: Closures | None = None,
 ) -> Ranking:
-    """Rank the present categories for a requested noun."""
+    """Rank the present categories for a requested noun.
+
+    ``closures`` are the distances of ``present`` (:func:`closures_of`), built here when
+    not given. Reads only ``records`` and ``closures``: no WordNet.
+    """
     config = config or RankConfig()
+    closures = closures if closures is not None else closures_of(present, records)
     key = entry.key
     senses = [records[s] for s in entry.senses if s in records]
     sense_names = [s.name for s in senses]
@@ -241,7 +243,7 @@ def rank_noun(
         if ref.category in named or ref.synset in entry.senses
     ]
     exact_cats = {r.category for r in exact}
-    subsumed, used = _subsumed_by(present, records, senses, exact_cats, Relation.SUBSUMED)
+    subsumed, used = _subsumed_by(present, closures, senses, exact_cats, Relation.SUBSUMED)
     label = key.replace("_", " ")
     if exact:
         ranked = _sorted(exact) + _sorted(subsumed)
@@ -266,7 +268,7 @@ def rank_noun(
             used=sorted(used),
         )
     compounds = [records[c] for c in entry.compounds if c in records]
-    found, used = _subsumed_by(present, records, compounds, set(), Relation.SUBSUMED)
+    found, used = _subsumed_by(present, closures, compounds, set(), Relation.SUBSUMED)
     if found:
         names = ", ".join(sorted(used))
         return _finish(
@@ -302,19 +304,24 @@ def rank_noun(
                 senses=sense_names,
                 used=[],
             )
+    row = {ref.category: i for i, ref in enumerate(present)}
     for level, nodes in enumerate(entry.backoff, start=1):
         node_records = [records[n] for n in nodes if n in records]
-        group, used = _subsumed_by(present, records, node_records, set(), Relation.BACKOFF)
+        group, used = _subsumed_by(present, closures, node_records, set(), Relation.BACKOFF)
         if not group:
             continue
-        rescored = []
-        for item in group:
-            score, _ = _closest(records[item.synset], senses)
-            rescored.append(
-                RankedCategory(
-                    item.category, item.synset, score, Relation.BACKOFF, None, item.evidence
-                )
+        scores, _ = closest(closures, senses)
+        rescored = [
+            RankedCategory(
+                item.category,
+                item.synset,
+                float(scores[row[item.category]]),
+                Relation.BACKOFF,
+                None,
+                item.evidence,
             )
+            for item in group
+        ]
         names = ", ".join(sorted(used))
         return _finish(
             Relation.BACKOFF,
@@ -328,16 +335,18 @@ def rank_noun(
             senses=sense_names,
             used=sorted(used),
         )
-    similar = []
-    for ref in present:
-        record = records.get(ref.synset)
-        if record is None:
-            continue
-        score, which = _closest(record, senses)
-        if score >= config.min_similarity and which is not None:
-            similar.append(
-                RankedCategory(ref.category, ref.synset, score, Relation.SIMILAR, None, which.name)
-            )
+    scores, which = closest(closures, senses)
+    similar = [
+        RankedCategory(
+            present[i].category,
+            present[i].synset,
+            float(scores[i]),
+            Relation.SIMILAR,
+            None,
+            senses[which[i]].name,
+        )
+        for i in np.flatnonzero((scores >= config.min_similarity) & (which >= 0)).tolist()
+    ]
     if not similar:
         return _none(f"nothing like {label!r} is present", sense_names)
     return _finish(

@@ -15,13 +15,31 @@ synset reached; the ontology stores both, so the next request for the word needs
 
 from __future__ import annotations
 
+from collections.abc import Container
 from dataclasses import dataclass
 from enum import StrEnum
-from typing import Any, Final
+from typing import Any, Final, Protocol
 
 from semantic.concepts import CONCRETE_LEXNAMES, Role, SynsetRecord, role_of_lexname
 from semantic.similarity import path_length
-from semantic.wordnet import WordNet
+
+
+class WordSource(Protocol):
+    """What a Search reads: :class:`semantic.wordnet.WordNet` (NLTK) or the compiled
+    :class:`semantic.lexicon.Lexicon`, which give the same results."""
+
+    def senses(self, word: str, pos: str) -> list[str]: ...
+
+    def base_forms(self, word: str, pos: str) -> list[str]: ...
+
+    def is_lemma(self, word: str, pos: str | None = None) -> bool: ...
+
+    def compounds(self, token: str, pos: str = "n") -> list[str]: ...
+
+    def record(self, name: str) -> SynsetRecord: ...
+
+    def hyponym_closure(self, name: str, limit: int) -> list[str]: ...
+
 
 # Verb frames with a thing as object ("Somebody ----s something", "... something PP", ...).
 OBJECT_FRAMES: Final = frozenset({5, 8, 11, 13, 14, 15, 16, 19, 21, 31})
@@ -155,7 +173,7 @@ class SearchLimits:
 
 
 class _Collector:
-    def __init__(self, wn: WordNet, known: set[str]) -> None:
+    def __init__(self, wn: WordSource, known: Container[str]) -> None:
         self.wn = wn
         self.known = known
         self.records: dict[str, SynsetRecord] = {}
@@ -181,7 +199,9 @@ def _shares_stem(a: str, b: str, size: int = 4) -> bool:
     return len(a) >= size and len(b) >= size and a[:size] == b[:size]
 
 
-def _resolve(wn: WordNet, key: str, pos: str, limits: SearchLimits) -> tuple[list[str], Via, str]:
+def _resolve(
+    wn: WordSource, key: str, pos: str, limits: SearchLimits
+) -> tuple[list[str], Via, str]:
     senses = wn.senses(key, pos)
     if senses:
         if wn.is_lemma(key, pos):
@@ -223,7 +243,11 @@ def _near_senses(col: _Collector, record: SynsetRecord) -> list[str]:
 
 
 def search(
-    wn: WordNet, key: str, pos: str, limits: SearchLimits, known: set[str] | None = None
+    wn: WordSource,
+    key: str,
+    pos: str,
+    limits: SearchLimits,
+    known: Container[str] | None = None,
 ) -> tuple[WordEntry, list[SynsetRecord]]:
     """Resolve ``key`` as a ``pos`` word and collect every record an answer may need.
 
@@ -232,7 +256,7 @@ def search(
     Raises:
         WordNetUnavailableError: WordNet is missing.
     """
-    col = _Collector(wn, known or set())
+    col = _Collector(wn, known if known is not None else ())
     senses, via, form = _resolve(wn, key, pos, limits)
     for sense in senses:
         col.need(sense)

@@ -8,9 +8,26 @@ the shortest path between two synsets through a common ancestor — what NLTK's
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Mapping, Sequence
+from collections.abc import Iterable, Iterator, Mapping, Sequence
 
 from semantic.concepts import VERB_ROOT, SynsetRecord
+
+
+class Depths(Mapping[str, int]):
+    """``name -> depth`` read through from records (no copy of a map that grows with the
+    ontology: building one per request cost O(records))."""
+
+    def __init__(self, records: Mapping[str, SynsetRecord]) -> None:
+        self._records = records
+
+    def __getitem__(self, name: str) -> int:
+        return self._records[name].depth
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self._records)
+
+    def __len__(self) -> int:
+        return len(self._records)
 
 
 def path_length(a: SynsetRecord, b: SynsetRecord) -> int | None:

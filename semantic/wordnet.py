@@ -140,15 +140,18 @@ _STOPWORDS: Final = frozenset(
 )
 
 
-def nltk_data_paths() -> list[str]:
-    """Folders searched for ``corpora/wordnet``, in order."""
+def _configured_paths() -> list[str]:
     configured = os.environ.get("NLTK_DATA")
     if configured:
-        first = [p for p in configured.split(os.pathsep) if p]
-    else:
-        from anchoring.store.embedded import var_dir
+        return [p for p in configured.split(os.pathsep) if p]
+    from anchoring.store.embedded import var_dir
 
-        first = [str(var_dir() / "nltk_data")]
+    return [str(var_dir() / "nltk_data")]
+
+
+def nltk_data_paths() -> list[str]:
+    """Folders searched for ``corpora/wordnet``, in order."""
+    first = _configured_paths()
     import nltk
 
     return [*first, *(p for p in nltk.data.path if p not in first)]
@@ -197,6 +200,35 @@ class WordNet:
     @property
     def loaded(self) -> bool:
         return self._reader is not None
+
+    def unloaded_copy(self) -> WordNet:
+        """A WordNet on the same corpus that is not loaded yet (with its own counters)."""
+        return WordNet(self._root)
+
+    def corpus_files(self) -> list[Path]:
+        """The files of the corpus that records are made from (a zip counts as one), for
+        telling whether a compiled lexicon is still that of this corpus. Locates the corpus
+        without loading it.
+
+        Raises:
+            WordNetUnavailableError: no corpus.
+        """
+        if self._root is not None:
+            root: Any = self._root
+        else:
+            # The provisioned folder first: importing NLTK to search its paths takes 1-3 s.
+            plain = [Path(p) / "corpora" / "wordnet" for p in _configured_paths()]
+            root = next((p for p in plain if (p / "data.noun").is_file()), None) or find_wordnet()
+        folder = Path(getattr(root, "path", str(root)))
+        if not folder.is_dir():  # a zip pointer: the archive itself
+            archive = getattr(getattr(root, "zipfile", None), "filename", None)
+            return [Path(archive)] if archive else []
+        wanted = ("data.", "index.", "lexnames")
+        return sorted(
+            p
+            for p in folder.iterdir()
+            if p.is_file() and (p.name.startswith(wanted) or p.suffix == ".exc")
+        )
 
     def load(self) -> None:
         """Open the corpus now (idempotent).
@@ -319,7 +351,10 @@ class WordNet:
         while queue and len(out) < limit:
             nxt = []
             for synset in queue:
-                for child in [*synset.hyponyms(), *synset.instance_hyponyms()]:
+                for child in [
+                    *_by_offset(synset.hyponyms()),
+                    *_by_offset(synset.instance_hyponyms()),
+                ]:
                     cname = child.name()
                     if cname not in seen:
                         seen.add(cname)
@@ -329,6 +364,41 @@ class WordNet:
                             return out
             queue = nxt
         return out
+
+    # -- export (compiling a Lexicon) ------------------------------------------------------
+
+    def read_all(self) -> None:
+        """Parse every synset now (about 6 s) so that later lookups never seek a file: the
+        fair NLTK baseline of benchmarks and equivalence tests."""
+        for _ in self._wn().all_synsets():
+            pass
+
+    def all_records(self) -> Iterator[SynsetRecord]:
+        """Every synset of the corpus as a record, in data-file order (117,659 for WordNet
+        3.0; about 15 s here). Used once to compile a :class:`~semantic.lexicon.Lexicon`."""
+        wn = self._wn()
+        # all_synsets parses each data file once and fills NLTK's synset cache, so the
+        # records' hypernym, hyponym and derivation lookups below never seek a file.
+        for synset in wn.all_synsets():
+            yield self._record_of(synset)
+
+    def sense_index(self) -> dict[str, dict[str, list[str]]]:
+        """``pos -> lemma -> synset names`` in WordNet's sense order (``index.*``), for every
+        part of speech NLTK knows (``n v a s r``)."""
+        wn = self._wn()
+        out: dict[str, dict[str, list[str]]] = {}
+        for lemma, by_pos in wn._lemma_pos_offset_map.items():
+            for pos, offsets in by_pos.items():
+                if offsets:
+                    names = [wn.synset_from_pos_and_offset(pos, o).name() for o in offsets]
+                    out.setdefault(pos, {})[lemma] = names
+        return out
+
+    def exception_map(self) -> dict[str, dict[str, list[str]]]:
+        """``pos -> inflected form -> base forms`` of WordNet's exception lists (``*.exc``),
+        which morphy reads first."""
+        wn = self._wn()
+        return {pos: {k: list(v) for k, v in m.items()} for pos, m in wn._exception_map.items()}
 
     def path_similarity(self, a: str, b: str) -> float | None:
         """NLTK's own ``path_similarity`` (the seed's per-anchor computation, for baselines)."""
@@ -340,9 +410,12 @@ class WordNet:
 
     def _record_of(self, synset: Any) -> SynsetRecord:
         pos = synset.pos()
-        hypernyms = [s.name() for s in [*synset.hypernyms(), *synset.instance_hypernyms()]]
-        hyponyms = [s.name() for s in [*synset.hyponyms(), *synset.instance_hyponyms()]]
-        paths = tuple(tuple(s.name() for s in p) for p in synset.hypernym_paths())
+        hypernyms = [s.name() for s in _parents(synset)]
+        hyponyms = [
+            s.name()
+            for s in [*_by_offset(synset.hyponyms()), *_by_offset(synset.instance_hyponyms())]
+        ]
+        paths = tuple(tuple(s.name() for s in p) for p in _hypernym_paths(synset))
         derivations: list[str] = []
         frames: list[int] = []
         for lemma in synset.lemmas():
@@ -457,6 +530,26 @@ class WordNet:
             if bases[0] not in seen:
                 seen.add(bases[0])
                 yield GlossVerb(bases[0], role)
+
+
+def _by_offset(synsets: list[Any]) -> list[Any]:
+    """Synsets in data-file order. NLTK keeps a synset's pointers in a set of
+    ``(pos, offset)`` tuples, so ``hypernyms()`` and ``hyponyms()`` come in an order that
+    changes with each process's string-hash seed; records (and the order of backoff
+    levels built from them) must not."""
+    return sorted(synsets, key=lambda s: s.offset())
+
+
+def _parents(synset: Any) -> list[Any]:
+    return [*_by_offset(synset.hypernyms()), *_by_offset(synset.instance_hypernyms())]
+
+
+def _hypernym_paths(synset: Any) -> list[list[Any]]:
+    """NLTK's ``Synset.hypernym_paths`` (root first) over :func:`_parents` order."""
+    parents = _parents(synset)
+    if not parents:
+        return [[synset]]
+    return [[*path, synset] for parent in parents for path in _hypernym_paths(parent)]
 
 
 def _irregular_participles(wn: Any, token: str) -> set[str]:

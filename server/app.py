@@ -111,6 +111,8 @@ def create_app(
                 await result
         await seed_if_empty(runtime, settings)
         log.info("anchor space %r: %d anchors", settings.database, len(store.index))
+        for hook in runtime.ready_hooks:
+            await hook()
         # The working set and the ontology are long-lived: keep the cyclic garbage
         # collector from rescanning them on every full collection while serving.
         gc.collect()

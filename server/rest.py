@@ -212,17 +212,26 @@ async def stats(request: Request) -> dict[str, Any]:
 
 @router.get("/health", tags=["operations"])
 async def health(request: Request) -> JSONResponse:
-    """200 when the database answers, 503 when it does not."""
+    """200 when the database answers and every component is ready (or degraded, such as
+    the semantic layer without a WordNet corpus: ``status: degraded``); 503 when the
+    database does not answer or a component is still loading."""
     runtime = _runtime(request)
     body: dict[str, Any] = {
         "status": "ok",
         "anchors": len(runtime.store.index),
         "connections": runtime.hub.connections,
     }
+    code = 200
+    for name, state_of in runtime.health.items():
+        state = state_of()
+        body[name] = state
+        if state == "loading":
+            body["status"], code = "starting", 503
+        elif state != "ready" and code == 200:
+            body["status"] = "degraded"
     try:
         body["database_latency_ms"] = round(await runtime.store.ping() * 1000, 2)
         body["database"] = "ok"
-        code = 200
     except StoreUnavailableError:
         body.update(status="degraded", database="unavailable")
         code = 503

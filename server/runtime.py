@@ -30,6 +30,10 @@ class Runtime:
     lemma_sources: list[LemmaSource] = field(default_factory=list)
     closers: list[Callable[[], Awaitable[None]]] = field(default_factory=list)
     services: dict[str, Any] = field(default_factory=dict)
+    ready_hooks: list[Callable[[], Awaitable[None]]] = field(default_factory=list)
+    """Awaited once the anchor space is loaded (and seeded), before the server serves."""
+    health: dict[str, Callable[[], str]] = field(default_factory=dict)
+    """Component -> its state for ``/health`` (``ready``, ``loading``, ``degraded``)."""
 
     async def annotate(self, anchors: list[Anchor]) -> list[Anchor]:
         """Anchors about to be written, with what the plugins add (hypernym paths)."""

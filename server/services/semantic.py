@@ -7,6 +7,7 @@ as ``answer_type: none`` with a reason; only malformed calls (unknown argument n
 
 from __future__ import annotations
 
+import logging
 from collections.abc import Mapping
 from typing import Any
 
@@ -18,6 +19,8 @@ from server import errors
 from server.args import check_keys
 from server.rosbridge.hub import Hub
 from server.runtime import Runtime
+
+log = logging.getLogger(__name__)
 
 errors.register(InvalidRequest, 422)
 errors.register(WordNetUnavailableError, 503)
@@ -79,19 +82,27 @@ class SemanticServices:
 async def attach(runtime: Runtime) -> None:
     """Start the semantic layer on the runtime's store and register its services.
 
-    Registers an annotator (seeded and imported anchors get their hypernym paths before
-    they are written) and a synset resolver (``POST /anchors`` of a new class).
+    Waits until the layer's lexicon is loaded (about 1 s; compiled once on a first start),
+    so that the server reports healthy only when any word is answered from memory
+    (issue 12). Registers an annotator (seeded and imported anchors get their hypernym
+    paths before they are written), a synset resolver (``POST /anchors`` of a new class),
+    the warm-up of the per-category state once the anchor space is loaded, and the
+    layer's state for ``/health``.
     """
     layer = SemanticLayer(runtime.store)
     await layer.start()
+    state = await layer.wait_ready()
+    log.info("semantic layer %s", state.value)
     services = SemanticServices(layer)
     services.register(runtime.hub)
     runtime.services["semantic"] = services
     runtime.annotators.append(layer.annotate)
     runtime.closers.append(layer.close)
+    runtime.ready_hooks.append(layer.warm)
+    runtime.health["semantic"] = lambda: layer.state.value
 
     def first_noun_sense(category: str) -> str | None:
-        senses = layer.wordnet.senses(category, "n")
+        senses = layer.noun_senses(category)
         return senses[0] if senses else None
 
     runtime.resolvers.append(first_noun_sense)
@@ -103,8 +114,8 @@ async def attach(runtime: Runtime) -> None:
         ranked: list[tuple[str, int | None]] = []
         for lemma in record.lemmas:
             # The rank tells a listener's word from a rare reading ("gem" is muffin.n.01
-            # only as its 4th sense); WordNet is loaded by then (the record came from it).
-            senses = layer.wordnet.senses(lemma, "n") if layer.wordnet.loaded else []
+            # only as its 4th sense).
+            senses = layer.noun_senses(lemma)
             ranked.append((lemma, senses.index(synset) + 1 if synset in senses else None))
         return ranked
 

@@ -13,6 +13,8 @@ import pytest
 
 from anchoring.model import Anchor
 from anchoring.sim.grocery import generate_anchors, load_catalogue
+from semantic.lexicon import Lexicon
+from semantic.lexicon_cache import load_lexicon
 from semantic.ontology import Ontology
 from semantic.ranking import CategoryRef
 from semantic.wordnet import WordNet
@@ -28,6 +30,19 @@ def wordnet() -> WordNet:
     wn = WordNet()
     wn.load()
     return wn
+
+
+@pytest.fixture(scope="session")
+def lexicon() -> Lexicon:
+    """The compiled lexicon (read from var/cache/lexicon, compiled there on a first run)."""
+    return load_lexicon(WordNet())
+
+
+@pytest.fixture(scope="session")
+def warm_wordnet(wordnet: WordNet) -> WordNet:
+    """The session WordNet with every synset parsed: NLTK at its fastest (the baseline)."""
+    wordnet.read_all()
+    return wordnet
 
 
 @pytest.fixture(scope="session")

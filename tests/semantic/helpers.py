@@ -3,12 +3,14 @@
 from __future__ import annotations
 
 import contextlib
+import random
 from collections.abc import AsyncIterator, Sequence
 from typing import Any
 
 from anchoring.model import Anchor
 from anchoring.store import AnchorStore, StoreConfig
 from semantic.layer import SemanticConfig, SemanticLayer
+from semantic.lexicon import Lexicon
 from semantic.wordnet import WordNet
 
 
@@ -28,6 +30,7 @@ async def open_layer(
     layer = SemanticLayer(store, config or SemanticConfig(), wordnet=wordnet)
     try:
         await layer.start()
+        await layer.wait_ready()
         if anchors:
             seeded = await layer.annotate(anchors) if annotate else list(anchors)
             await store.import_anchors(seeded)
@@ -39,3 +42,9 @@ async def open_layer(
 
 def symbols_of(answer: Any) -> list[str]:
     return [c.symbol for c in answer.candidates]
+
+
+def wordnet_sample(lexicon: Lexicon, pos: str, k: int, seed: int = 12) -> list[str]:
+    """``k`` lemmas of ``pos`` drawn from all of WordNet with a fixed seed (words as users
+    may ask them: mostly rare ones, multiword lemmas among them)."""
+    return random.Random(seed).sample(sorted(lexicon.data.index[pos]), k)

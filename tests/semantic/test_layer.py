@@ -8,13 +8,16 @@ import time
 import pytest
 
 from anchoring.model import Anchor
+from anchoring.sim.grocery import generate_anchors
 from anchoring.store.index import AnchorQuery
 from semantic.errors import InvalidRequest
 from semantic.layer import SemanticConfig
+from semantic.lexicon import Lexicon
 from semantic.ranking import AnswerType
+from semantic.text import WordForm, clean_word
 from semantic.wordnet import WordNet
 from tests.semantic.conftest import CommandCounter
-from tests.semantic.helpers import open_layer, symbols_of
+from tests.semantic.helpers import open_layer, symbols_of, wordnet_sample
 
 pytestmark = pytest.mark.anyio
 
@@ -82,6 +85,80 @@ async def test_a_second_request_touches_no_wordnet_file_and_no_database(
             assert symbols_of(again) == symbols_of(first)
 
 
+async def test_first_requests_read_no_nltk_and_cost_nothing_per_category_or_anchor(
+    mongo_uri: str, database_name: str, lexicon: Lexicon
+) -> None:
+    """Counters over first requests for never-heard words, on a space of 16 categories
+    and one of all 128 (with ten times the anchors): NLTK is never called, and the work
+    a request does is the same in both."""
+    space = generate_anchors(5000, seed=9)
+    few = set(sorted({a.category for a in space})[:16])
+    small = [a for a in space if a.category in few]
+    words = [("n", w) for w in wordnet_sample(lexicon, "n", 40, seed=31)]
+    words += [("v", w) for w in wordnet_sample(lexicon, "v", 15, seed=31)]
+    cleaned = [(pos, clean_word(w, field="noun")) for pos, w in words]
+    searched = len({(pos, c.key) for pos, c in cleaned if isinstance(c, WordForm)})
+    costs = []
+    for i, anchors in enumerate((small, space)):
+        wordnet = WordNet()  # never loaded: any NLTK use would load it
+        async with open_layer(mongo_uri, f"{database_name}_{i}", anchors, wordnet=wordnet) as (
+            _,
+            layer,
+        ):
+            await layer.warm()
+            before = layer.counters()
+            for pos, word in words:
+                await layer.request(**{("noun" if pos == "n" else "verb"): word}, limit=5)
+            cost = layer.counters().minus(before)
+            categories = len(layer.view.present().refs)
+        assert cost.nltk_calls == cost.nltk_file_reads == 0
+        assert not wordnet.loaded
+        assert cost.lexicon_searches == searched  # one Search per word, nothing more
+        assert cost.anchors_scanned == 0
+        assert cost.closure_builds == 0
+        costs.append((categories, cost))
+    (few_categories, few_cost), (all_categories, all_cost) = costs
+    assert few_categories == len(few) == 16
+    assert all_categories == len({a.category for a in space}) >= 120
+    # The same word lookups with 8x the categories, and a few vectorised queries per
+    # word (one per query synset), each covering every category: far fewer than there
+    # are categories.
+    assert few_cost.lexicon_lookups == all_cost.lexicon_lookups
+    for cost in (few_cost, all_cost):
+        assert 0 < cost.closure_queries < len(words) * 64
+    assert all_cost.closure_queries < len(words) * all_categories / 4
+
+
+@pytest.mark.slow
+async def test_answers_equal_those_of_the_nltk_path(
+    mongo_uri: str, database_name: str, warm_wordnet: WordNet, lexicon: Lexicon,
+    small_space: list[Anchor],
+) -> None:  # fmt: skip
+    """The layer on the lexicon answers as the layer that searches NLTK for each new word
+    (the path before issue 12), over words drawn from all of WordNet and several limits."""
+    nouns = wordnet_sample(lexicon, "n", 150, seed=41)
+    verbs = wordnet_sample(lexicon, "v", 60, seed=41)
+    calls = [{"noun": n} for n in nouns] + [{"verb": v} for v in verbs]
+    calls += [{"noun": n, "verb": v} for n, v in zip(nouns[:40], verbs[:40], strict=True)]
+    calls += [{"noun": w} for w in ("eatable", "food", "drink", "wine", "juice", "dairy")]
+    answers = []
+    for i, use_lexicon in enumerate((True, False)):
+        config = SemanticConfig(lexicon=use_lexicon, maintain_hypernyms=False)
+        async with open_layer(
+            mongo_uri, f"{database_name}_{i}", small_space, wordnet=warm_wordnet, config=config
+        ) as (_, layer):
+            answers.append(
+                [
+                    (await layer.request(**args, limit=(1, 3, 10, 40)[k % 4])).to_wire()
+                    for k, args in enumerate(calls)
+                ]
+            )
+            assert layer.ontology is not None
+            assert (layer.ontology.searches > 0) is not use_lexicon
+    for args, new, old in zip(calls, answers[0], answers[1], strict=True):
+        assert new == old, args
+
+
 async def test_after_a_restart_the_stored_ontology_answers_without_wordnet(
     mongo_uri: str, database_name: str, wordnet: WordNet, small_space: list[Anchor]
 ) -> None:
@@ -103,13 +180,23 @@ async def test_after_a_restart_the_stored_ontology_answers_without_wordnet(
     assert drink_after.ancestor == drink_before.ancestor
 
 
+@pytest.mark.parametrize("lexicon", [True, False], ids=["lexicon", "nltk"])
 async def test_concurrent_first_requests_share_one_search(
-    mongo_uri: str, database_name: str, wordnet: WordNet, small_space: list[Anchor]
+    *,
+    mongo_uri: str,
+    database_name: str,
+    wordnet: WordNet,
+    small_space: list[Anchor],
+    lexicon: bool,
 ) -> None:
-    async with open_layer(mongo_uri, database_name, small_space, wordnet=wordnet) as (_, layer):
+    config = SemanticConfig(lexicon=lexicon)
+    async with open_layer(
+        mongo_uri, database_name, small_space, wordnet=wordnet, config=config
+    ) as (_, layer):
         answers = await asyncio.gather(*(layer.request(noun="beverage") for _ in range(20)))
         assert layer.ontology is not None
-        assert layer.ontology.searches == 1
+        searches = (layer.ontology.lexicon_searches, layer.ontology.searches)
+        assert searches == ((1, 0) if lexicon else (0, 1))
         assert len({a.ancestor for a in answers}) == 1
 
 
