@@ -25,6 +25,7 @@ RUN pip install ".[open3d]"
 
 # Offline resources are fetched at build time, never at run time.
 RUN python scripts/provision_wordnet.py --dest "$NLTK_DATA" --cache /tmp/cache \
+    && python -m semantic.lexicon_cache \
     && python -m anchoring.grounding.convert_efficientnet \
         --out "$ANCHOR_VAR_DIR/models/efficientnet_lite0.onnx" --cache /tmp/cache \
     && rm -rf /tmp/cache

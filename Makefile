@@ -14,7 +14,7 @@ CNN_MODEL := $(VAR)/models/efficientnet_lite0.onnx
 export NLTK_DATA := $(abspath $(VAR)/nltk_data)
 export ANCHOR_VAR_DIR := $(abspath $(VAR))
 
-.PHONY: run test lint bench setup setup-test debian debian-test clean distclean
+.PHONY: run test lint bench setup setup-test debian debian-test lexicon clean distclean
 
 run: setup
 	$(VENV)/bin/anchor-server run
@@ -30,7 +30,7 @@ lint: $(PY_STAMP)
 bench: setup
 	$(PY) -m bench
 
-setup: debian $(PY_STAMP) $(LAUNCHER) $(WORDNET) $(CNN_MODEL)
+setup: debian $(PY_STAMP) $(LAUNCHER) $(WORDNET) $(CNN_MODEL) lexicon
 
 setup-test: debian-test setup
 
@@ -53,6 +53,11 @@ $(LAUNCHER): tools/ferretdb/main.go tools/ferretdb/go.mod tools/ferretdb/go.sum
 
 $(WORDNET): $(PY_STAMP) scripts/provision_wordnet.py
 	$(PY) scripts/provision_wordnet.py --dest $(VAR)/nltk_data --cache $(VAR)/cache
+
+# WordNet compiled for the semantic layer (var/cache/lexicon; named by a digest of the corpus
+# and the code that makes it, so the command itself tells whether it is current: ~1 s).
+lexicon: $(WORDNET)
+	@$(PY) -m semantic.lexicon_cache
 
 $(CNN_MODEL): $(PY_STAMP)
 	$(PY) -m anchoring.grounding.convert_efficientnet --out $@ --cache $(VAR)/cache

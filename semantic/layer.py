@@ -58,7 +58,6 @@ from semantic.conceptnet.model import Edge, Rel
 from semantic.concepts import Concept, SynsetRecord
 from semantic.errors import InvalidRequest, LexiconError, WordNetUnavailableError
 from semantic.lexicon import Lexicon
-from semantic.lexicon_cache import load_lexicon
 from semantic.ontology import Ontology
 from semantic.ranking import AnswerType, RankConfig, Ranking, closures_of, rank_noun
 from semantic.resolve import SearchLimits, WordEntry
@@ -262,6 +261,10 @@ class SemanticLayer:
         return self.state
 
     async def _load_lexicon(self) -> None:
+        # Imported here: ``python -m semantic.lexicon_cache`` must not find itself imported
+        # by the package first.
+        from semantic.lexicon_cache import load_lexicon
+
         ontology, _ = self._require()
         try:
             # A throwaway reader: compiling (first start only) loads every synset into it.

@@ -8,7 +8,7 @@ names, sizes and modification times: a change to any of them makes a new file, s
 lexicon is never read. :func:`load_lexicon` reads the file (about 1 s), or compiles it
 from NLTK when it is missing or unreadable (30-70 s here, then written for the next start).
 
-    python -m semantic.lexicon_cache            # build unless current; print where and what
+    python -m semantic.lexicon_cache            # build unless current (make setup runs it)
     python -m semantic.lexicon_cache --force    # rebuild
 """
 
@@ -178,6 +178,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         path = lexicon_path(wordnet, args.dir)
         if args.force:
             path.unlink(missing_ok=True)
+        elif path.exists():  # current (the name is the key): nothing to do
+            print(f"{path} is current ({path.stat().st_size / 2**20:.1f} MiB)")
+            return 0
         started = time.perf_counter()
         total = 117659  # synsets of WordNet 3.0 (the bar's scale only)
         with tqdm(total=total, desc="compiling the WordNet lexicon", unit="synset") as bar:
