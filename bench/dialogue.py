@@ -10,10 +10,13 @@ server's categories as in production:
   replayed right after the turn;
 * **turn**: the whole bridge turn — understanding, the call(s), reply parsing, phrasing.
 
-The first pass over the script is reported apart ("cold"): the first request of a word
-makes the server search WordNet. Then ``--repeats`` runs of ``--turns`` turns each; the
-table gives the median over the runs of each run's p50 and p99 (and the worst run's p99).
-Target (issue 4): turn p99 < 50 ms on the 6830-anchor space.
+First use comes first, right after the server reports healthy (it is not warmed up):
+``--new-words`` turns that each ask for a word the server has never heard ("do we have any
+gazpacho", "where is the spillikin", ...: one-word WordNet nouns drawn with a fixed seed,
+none of them a category), then the first pass over the script ("cold": its own words are
+new too). Then ``--repeats`` runs of ``--turns`` turns each; the table gives the median
+over the runs of each run's p50 and p99 (and the worst run's p99). Targets: turn p99 < 50
+ms on the 6830-anchor space (issue 4), also for turns with never-heard words (issue 12).
 
     python -m bench.dialogue                       # starts FerretDB + anchor-server (6830)
     python -m bench.dialogue --url ws://127.0.0.1:9090/ --repeats 5 --turns 400
@@ -71,6 +74,40 @@ SCRIPT: tuple[str, ...] = (
     "tell me a joke",
     "thank you",
 )
+
+
+NEW_WORD_TEMPLATES: tuple[str, ...] = (
+    "do we have any {}",
+    "I would like a {}",
+    "where is the {}",
+    "I need a {}",
+    "is there a {} to eat",
+    "do you have some {}",
+)
+
+
+def new_word_utterances(count: int, seed: int = 0) -> list[str]:
+    """``count`` utterances, each about a different one-word WordNet noun that is not a
+    category of the grocery space (words a user may say that the server never heard).
+
+    Raises:
+        WordNetUnavailableError: no WordNet corpus.
+    """
+    import random
+
+    from anchoring.sim.grocery import load_catalogue
+    from semantic.lexicon_cache import load_lexicon
+    from semantic.wordnet import WordNet
+
+    categories = {c.category for c in load_catalogue().categories}
+    lexicon = load_lexicon(WordNet())
+    words = sorted(
+        w
+        for w in lexicon.data.index["n"]
+        if w.isalpha() and w.isascii() and len(w) >= 4 and w not in categories
+    )
+    chosen = random.Random(seed).sample(words, count)
+    return [NEW_WORD_TEMPLATES[i % len(NEW_WORD_TEMPLATES)].format(w) for i, w in enumerate(chosen)]
 
 
 @dataclass
@@ -134,6 +171,7 @@ class _Recorder:
 
 @dataclass
 class Samples:
+    new_words: list[float] = field(default_factory=list)  # turns about never-heard words
     cold: list[float] = field(default_factory=list)  # first pass: turn ms
     runs: list[dict[str, list[float]]] = field(default_factory=list)
     calls_per_turn: list[int] = field(default_factory=list)
@@ -170,13 +208,21 @@ async def _turn(
     return understood, turn, bare, len(calls)
 
 
-async def run(caller: ServiceCaller, *, turns: int, repeats: int) -> Samples:
+async def run(
+    caller: ServiceCaller, *, turns: int, repeats: int, new_words: Sequence[str] = ()
+) -> Samples:
     understander = Understander()
     recorder = _Recorder(caller)
     bridge = DialogueBridge(recorder, understander)
     await bridge.refresh_vocabulary()  # the grammar of the server's categories
     samples = Samples()
-    progress = tqdm(total=len(SCRIPT) + turns * repeats, desc="dialogue turns", unit="turn")
+    total = len(new_words) + len(SCRIPT) + turns * repeats
+    progress = tqdm(total=total, desc="dialogue turns", unit="turn")
+    for utterance in new_words:
+        bridge.reset()
+        _, turn, _, _ = await _turn(bridge, understander, recorder, caller, utterance)
+        samples.new_words.append(turn)
+        progress.update()
     for utterance in SCRIPT:
         _, turn, _, _ = await _turn(bridge, understander, recorder, caller, utterance)
         samples.cold.append(turn)
@@ -229,6 +275,17 @@ def report(samples: Samples, *, mode: str, turns: int, repeats: int) -> tuple[st
         )
     turn_p99 = statistics.median(percentile(r["turn"], 0.99) for r in samples.runs)
     met = turn_p99 < 50.0
+    first_use = ""
+    if samples.new_words:
+        new_p99 = percentile(samples.new_words, 0.99)
+        met = met and new_p99 < 50.0
+        first_use = (
+            f"First use, right after the server reported healthy: {len(samples.new_words)} "
+            f"turns each about a word never heard before: turn p50 "
+            f"{statistics.median(samples.new_words):.1f} ms, p99 {new_p99:.1f} ms, max "
+            f"{max(samples.new_words):.1f} ms. Target p99 < 50 ms: "
+            f"{'met' if new_p99 < 50.0 else 'NOT met'}."
+        )
     calls = statistics.mean(samples.calls_per_turn) if samples.calls_per_turn else 0.0
     body = "\n\n".join(
         [
@@ -248,9 +305,9 @@ def report(samples: Samples, *, mode: str, turns: int, repeats: int) -> tuple[st
             f"calls: {medians['overhead']:.2f} ms at the median ({calls:.2f} calls a turn on "
             f"average). Target turn p99 < 50 ms: {'met' if met else 'NOT met'} "
             f"({turn_p99:.2f} ms).",
-            f"First pass over the script (cold words; the server searches WordNet for each "
-            f"new word): turn p50 {statistics.median(samples.cold):.1f} ms, "
-            f"max {max(samples.cold):.1f} ms.",
+            *([first_use] if first_use else []),
+            f"Then the first pass over the script (its words new too): turn p50 "
+            f"{statistics.median(samples.cold):.1f} ms, max {max(samples.cold):.1f} ms.",
             f"Mode: {mode}; {len(SCRIPT)}-utterance script (Table 6.1, follow-ups, where, "
             f"inventory, instruments, similar, unknown words), {repeats} runs of {turns} turns.",
         ]
@@ -266,21 +323,28 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("--anchors", type=int, default=6830, help="space to start (no --url)")
     parser.add_argument("--turns", type=int, default=400, help="turns per run")
     parser.add_argument("--repeats", type=int, default=5, help="runs (medians over them)")
+    parser.add_argument(
+        "--new-words", type=int, default=300, help="first-use turns about never-heard words"
+    )
     parser.add_argument("--no-write", action="store_true", help="do not update docs/benchmarks.md")
     args = parser.parse_args(argv)
 
+    new_words = new_word_utterances(args.new_words) if args.new_words > 0 else []
+
     async def over(url: str) -> Samples:
         async with RosbridgeClient(url, timeout=30.0) as client:
-            return await run(client, turns=args.turns, repeats=args.repeats)
+            return await run(client, turns=args.turns, repeats=args.repeats, new_words=new_words)
 
     if args.offline:
         mode = "offline (canned replies, no network)"
-        samples = asyncio.run(run(_Canned(), turns=args.turns, repeats=args.repeats))
+        samples = asyncio.run(
+            run(_Canned(), turns=args.turns, repeats=args.repeats, new_words=new_words)
+        )
     elif args.url:
         mode = f"running server {args.url}"
         samples = asyncio.run(over(args.url))
     else:
-        with anchor_server(anchors=args.anchors) as server:
+        with anchor_server(anchors=args.anchors, warm_up=False) as server:
             mode = f"anchor-server on FerretDB, {args.anchors} anchors, started by bench.servers"
             samples = asyncio.run(over(server.url))
     body, _ = report(samples, mode=mode, turns=args.turns, repeats=args.repeats)
@@ -292,7 +356,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             command = f"python -m bench.dialogue --url {args.url}"
         else:
             command = f"python -m bench.dialogue --anchors {args.anchors}"
-        command += f" --turns {args.turns} --repeats {args.repeats}"
+        command += f" --turns {args.turns} --repeats {args.repeats} --new-words {args.new_words}"
         write_section("dialogue", "Dialogue bridge: utterance to answer text", command, body)
     return 0
 

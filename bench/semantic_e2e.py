@@ -1,157 +1,188 @@
-"""``/semantic/request`` end to end over the WebSocket, at 6830, 100k and 1M anchors (issue 3).
+"""``/semantic/request`` end to end over the WebSocket: first use right after the server
+reports healthy, then warm, against a bare FastAPI endpoint in the same run (issue 12).
 
-    python -m bench.semantic_e2e                          # 6830,100000,1000000
+    python -m bench.semantic_e2e                          # 6830 and 1,000,000 anchors
     python -m bench.semantic_e2e --sizes 6830 --repeat 3
 
-For each size a real ``anchor-server`` runs on an embedded FerretDB seeded with the grocery
-space (the database is kept under ``var/bench/`` between runs: seeding a million anchors
-takes a while, loading them at start too). 10 clients cycle over the Table 6.1 requests and
-others; runs alternate with the bare FastAPI endpoint answering a fixed reply of the same
-size. The seed's naive approach (NLTK path similarity of the requested sense to every
-anchor's category, per request) is timed in the same run at 6830 anchors and, for the
-larger spaces, on 2000 anchors and scaled by the number of anchors (it is linear).
+Per size, a new ``anchor-server`` process (:func:`bench.servers.anchor_server`, the seeded
+grocery space; its database is kept under ``var/bench/`` between runs, the server is
+always started afresh and never warmed up) and, in order:
 
-Targets: p99 < 10 ms and ≥ 50% of the bare endpoint's calls/s at 6830 anchors; p99 < 20 ms
-at 100k and 1M.
+1. **healthy**: ``GET /health`` answers 200 (the clock starts there; the start time is
+   reported);
+2. **first use, 1 client**: ``--cold`` distinct requests (:mod:`bench.semantic_mix`:
+   WordNet nouns, verbs and pairs, limits 1, 3, 10, 40), each asked once, one at a time;
+3. **first use, N clients**: ``--clients`` clients for ``--duration`` s, every call a word
+   never asked before (a mix of ``--cold-mix`` requests, interleaved over the clients);
+4. **warm, 1 client** and **warm, N clients**: a mix of ``--warm-mix`` distinct requests,
+   asked once beforehand, cycled; runs alternate with the bare endpoint (a FastAPI
+   WebSocket answering a fixed reply of the median reply size, same uvicorn settings)
+   and the medians of ``--repeat`` runs are reported.
+
+Targets: first use p99 < 20 ms; warm p99 < 5 ms; warm with 10 clients ≥ 50% of the bare
+endpoint's calls/s and p99 < 10 ms. Every row comes from this run.
 """
 
 from __future__ import annotations
 
 import argparse
-import json
 import statistics
+import tempfile
 import time
-from datetime import UTC, datetime
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+from typing import Any
 
+import orjson
 from tqdm import tqdm
 
-from anchoring.store.embedded import var_dir
 from bench.report import table, write_section
-from bench.semantic import NAIVE_SENSES, semantic_request
+from bench.semantic_mix import mix_request, percentile, share_mix, wordnet_mix
 from bench.servers import anchor_server
-from bench.wsload import LoadResult, measure_reply, median_result, run_load, start_server
-
-TARGET_P99_MS = {6830: 10.0}
-DEFAULT_P99_MS = 20.0
+from bench.wsload import LoadResult, median_result, run_load, start_server
 
 
-def naive_seconds(n_anchors: int, sample: int = 2000) -> tuple[float, bool]:
-    """Seconds per request of the seed's approach over ``n_anchors`` anchors (measured on
-    all of them up to ``sample``, else per anchor on ``sample`` and scaled)."""
-    from anchoring.sim.grocery import generate_anchors
-    from semantic.wordnet import WordNet
+def sequential(url: str, mix: Sequence[Mapping[str, Any]], label: str) -> list[float]:
+    """Milliseconds of each call, one at a time over one connection.
 
-    wordnet = WordNet()
-    wordnet.load()
-    anchors = generate_anchors(min(n_anchors, max(sample, 6830)), seed=0)
-    measured = n_anchors <= len(anchors)
-    subset = anchors if measured else anchors[:sample]
+    Raises:
+        RuntimeError: a call failed (``result`` not true).
+    """
+    from websockets.sync.client import connect
+
     times = []
-    for sense in NAIVE_SENSES:
-        start = time.perf_counter()
-        scores = [(wordnet.path_similarity(sense, a.synset) or 0.0, a.symbol) for a in subset]
-        scores.sort(reverse=True)
-        times.append(time.perf_counter() - start)
-    per_request = statistics.median(times)
-    return (per_request if measured else per_request / len(subset) * n_anchors), measured
+    with connect(url, compression=None, max_size=None) as ws:
+        for n, args in enumerate(tqdm(mix, desc=label, unit="call", leave=False)):
+            frame = orjson.dumps(
+                {"op": "call_service", "id": f"s{n}", "service": "/semantic/request",
+                 "args": args}
+            ).decode()  # fmt: skip
+            start = time.perf_counter()
+            ws.send(frame)
+            reply = str(ws.recv(timeout=60))
+            times.append((time.perf_counter() - start) * 1000)
+            if '"result":true' not in reply:
+                raise RuntimeError(f"/semantic/request {args} failed: {reply[:300]}")
+    return times
 
 
-RESULTS = var_dir() / "bench" / "semantic_e2e.json"
+def _row(label: str, clients: int, calls_s: float | None, ms: Sequence[float] | LoadResult,
+         bare: float | None) -> list[object]:  # fmt: skip
+    if isinstance(ms, LoadResult):
+        p50, p99, n = ms.p50_ms, ms.p99_ms, ms.calls
+    else:
+        p50, p99, n = statistics.median(ms), percentile(ms, 99), len(ms)
+    rate = "" if calls_s is None else f"{calls_s:,.0f}"
+    share = "" if calls_s is None or bare is None else f"{calls_s / bare:.0%}"
+    return [label, clients, n, rate, share, f"{p50:.2f}", f"{p99:.2f}"]
 
 
-def _stamp() -> str:
-    return datetime.now(UTC).strftime("%Y-%m-%d %H:%M")
+def measure(size: int, args: argparse.Namespace, work: Path) -> tuple[list[list[object]], str]:
+    cold_one = wordnet_mix(args.cold, seed=args.seed)
+    cold_many = wordnet_mix(args.cold_mix, seed=args.seed + 1)
+    warm = wordnet_mix(args.warm_mix, seed=args.seed + 2)
+    started = time.perf_counter()
+    with anchor_server(anchors=size, warm_up=False) as server:
+        healthy_s = time.perf_counter() - started
+        rows: list[list[object]] = []
+        first = sequential(server.url, cold_one, "first use, 1 client")
+        share_mix(cold_many, work / "cold.json")
+        many = run_load(server.url, mix_request, clients=args.clients, duration=args.duration,
+                        server_pid=server.pid)  # fmt: skip
+        # Warm mix: every request once, then sized replies for the bare endpoint.
+        sequential(server.url, warm, "warming the warm mix")
+        share_mix(warm, work / "warm.json")
+        from websockets.sync.client import connect
+
+        sizes = []
+        with connect(server.url, max_size=None) as ws:
+            for n in range(0, len(warm), max(1, len(warm) // 50)):
+                ws.send(orjson.dumps(mix_request(0, n)).decode())
+                sizes.append(len(str(ws.recv(timeout=60))))
+        reply_size = int(statistics.median(sizes))
+        runs: dict[str, list[LoadResult]] = {"bare": [], "warm": [], "bare1": [], "warm1": []}
+        with start_server("bare", reply_size=reply_size) as bare:
+            for _ in tqdm(range(args.repeat), desc=f"{size:,} anchors: bare + warm", unit="set"):
+                for key, url, pid, clients in (
+                    ("bare", bare.url, bare.process.pid, args.clients),
+                    ("warm", server.url, server.pid, args.clients),
+                    ("bare1", bare.url, bare.process.pid, 1),
+                    ("warm1", server.url, server.pid, 1),
+                ):
+                    request = None if key.startswith("bare") else mix_request
+                    kwargs: dict[str, Any] = {"clients": clients, "duration": args.duration,
+                                              "server_pid": pid}  # fmt: skip
+                    if request is not None:
+                        kwargs["request"] = request
+                    runs[key].append(run_load(url, **kwargs))
+    bare_n, warm_n = median_result(runs["bare"]), median_result(runs["warm"])
+    bare_1, warm_1 = median_result(runs["bare1"]), median_result(runs["warm1"])
+    rows.append(_row("first use, one at a time", 1, None, first, None))
+    rows.append(_row("first use, every call a new word", args.clients, many.calls_per_s, many,
+                     bare_n.calls_per_s))  # fmt: skip
+    rows.append(_row("bare FastAPI endpoint", 1, bare_1.calls_per_s, bare_1, bare_1.calls_per_s))
+    rows.append(_row("warm", 1, warm_1.calls_per_s, warm_1, bare_1.calls_per_s))
+    rows.append(_row("bare FastAPI endpoint", args.clients, bare_n.calls_per_s, bare_n,
+                     bare_n.calls_per_s))  # fmt: skip
+    rows.append(_row("warm", args.clients, warm_n.calls_per_s, warm_n, bare_n.calls_per_s))
+    ratio = warm_n.calls_per_s / bare_n.calls_per_s
+    checks = [
+        ("first use p99 < 20 ms", percentile(first, 99) < 20.0, f"{percentile(first, 99):.2f} ms"),
+        ("warm p99 < 5 ms (1 client)", warm_1.p99_ms < 5.0, f"{warm_1.p99_ms:.2f} ms"),
+        (f"warm, {args.clients} clients: ≥ 50% of bare", ratio >= 0.5, f"{ratio:.0%}"),
+        (f"warm, {args.clients} clients: p99 < 10 ms", warm_n.p99_ms < 10.0,
+         f"{warm_n.p99_ms:.2f} ms"),
+    ]  # fmt: skip
+    errors = many.errors + warm_n.errors + warm_1.errors
+    verdict = (
+        f"{size:,} anchors: healthy {healthy_s:.0f} s after start; median reply {reply_size} "
+        f"bytes; errors {errors}. "
+        + "; ".join(f"{name}: {'met' if ok else 'NOT met'} ({got})" for name, ok, got in checks)
+        + "."
+    )
+    return [[f"{size:,}", *r] for r in rows], verdict
 
 
-def _merge(
-    rows: list[list[object]], verdicts: list[str], sizes: list[int]
-) -> tuple[list[list[object]], list[str]]:
-    """This run's rows and verdicts with those of other sizes from earlier runs (kept in
-    :data:`RESULTS`), smallest size first."""
-    try:
-        kept = json.loads(RESULTS.read_text())
-    except (OSError, ValueError):
-        kept = {}
-    for size, row, verdict in zip(sizes, rows, verdicts, strict=True):
-        kept[str(size)] = {"row": [str(c) for c in row], "verdict": verdict}
-    RESULTS.parent.mkdir(parents=True, exist_ok=True)
-    RESULTS.write_text(json.dumps(kept, indent=1))
-    ordered = sorted(kept.items(), key=lambda item: int(item[0]))
-    return [v["row"] for _, v in ordered], [v["verdict"] for _, v in ordered]
-
-
-def main(argv: list[str] | None = None) -> int:
+def main(argv: Sequence[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--sizes", default="6830,100000,1000000")
+    parser.add_argument("--sizes", default="6830,1000000")
     parser.add_argument("--clients", type=int, default=10)
     parser.add_argument("--duration", type=float, default=4.0)
     parser.add_argument("--repeat", type=int, default=3)
+    parser.add_argument("--cold", type=int, default=1500, help="first uses, one client")
+    parser.add_argument("--cold-mix", type=int, default=30000, help="distinct, N clients")
+    parser.add_argument("--warm-mix", type=int, default=1200, help="distinct, cycled")
+    parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--no-write", action="store_true")
     args = parser.parse_args(argv)
     sizes = [int(s) for s in args.sizes.split(",")]
-
     rows: list[list[object]] = []
-    verdicts: list[str] = []
-    for size in sizes:
-        started = time.perf_counter()
-        with anchor_server(anchors=size) as server:
-            startup_s = time.perf_counter() - started
-            replies = [measure_reply(server.url, semantic_request(0, n)) for n in range(20)]
-            reply_size = int(statistics.median(len(r) for r in replies))
-            results: dict[str, list[LoadResult]] = {"bare": [], "semantic": []}
-            with start_server("bare", reply_size=reply_size) as bare:
-                for _ in tqdm(range(args.repeat), desc=f"{size:,} anchors: bare + semantic"):
-                    results["bare"].append(
-                        run_load(bare.url, clients=args.clients, duration=args.duration,
-                                 server_pid=bare.process.pid)
-                    )  # fmt: skip
-                    results["semantic"].append(
-                        run_load(server.url, semantic_request, clients=args.clients,
-                                 duration=args.duration, server_pid=server.pid)
-                    )  # fmt: skip
-        naive_s, measured = naive_seconds(size)
-        bare_r = median_result(results["bare"])
-        sem_r = median_result(results["semantic"])
-        ratio = sem_r.calls_per_s / bare_r.calls_per_s
-        naive_ratio = naive_s * 1000 / sem_r.p50_ms
-        rows.append([
-            f"{size:,}", _stamp(), f"{startup_s:.0f}", f"{bare_r.calls_per_s:,.0f}",
-            f"{sem_r.calls_per_s:,.0f}", f"{ratio:.0%}", f"{sem_r.p50_ms:.2f}",
-            f"{sem_r.p99_ms:.2f}", f"{naive_s:.2f}{'' if measured else ' (scaled)'}",
-            f"{naive_ratio:,.0f}x", sem_r.errors,
-        ])  # fmt: skip
-        target = TARGET_P99_MS.get(size, DEFAULT_P99_MS)
-        ok = sem_r.p99_ms < target and (size != 6830 or ratio >= 0.5)
-        extra = " and ≥ 50% of bare" if size == 6830 else ""
-        verdicts.append(
-            f"{size:,} anchors: p99 {sem_r.p99_ms:.2f} ms, {ratio:.0%} of bare — target "
-            f"(p99 < {target:g} ms{extra}) {'met' if ok else 'NOT met'}."
-        )
-    if not args.no_write:
-        # Sizes measured in earlier runs keep their rows: a million anchors takes long to
-        # load, so the sizes may be re-measured one at a time.
-        rows, verdicts = _merge(rows, verdicts, sizes)
+    verdicts = []
+    with tempfile.TemporaryDirectory(prefix="bench-semantic-e2e-") as tmp:
+        for size in sizes:
+            size_rows, verdict = measure(size, args, Path(tmp))
+            rows.extend(size_rows)
+            verdicts.append(verdict)
     body = table(
-        ["anchors", "run (UTC)", "server start (s)", "bare calls/s", "request calls/s",
-         "of bare", "p50 ms", "p99 ms", "naive s/request", "naive / p50", "errors"],
-        rows,
-    )  # fmt: skip
+        ["anchors", "run", "clients", "calls", "calls/s", "of bare", "p50 ms", "p99 ms"], rows
+    )
     body += (
-        f"\n\n{args.clients} clients, medians of {args.repeat} alternating runs of "
-        f"{args.duration:g} s (bare endpoint with a fixed reply of the median reply size). "
-        "Requests cycle over eatable, drink, beverage, fruit, food, solid_food, eat, milk, "
-        "cut and cutlery, limit 10. 'server start' includes seeding an empty database on the "
-        "first run of a size and loading the working set from FerretDB. The naive approach "
-        "is the seed's: NLTK path similarity of the requested sense to every anchor's class "
-        "on every request. Rows of sizes this command did not measure come from earlier "
-        "runs (see their time; kept in var/bench/semantic_e2e.json).\n\n" + "\n\n".join(verdicts)
+        f"\n\nFirst use: {args.cold:,} distinct requests one at a time right after /health "
+        f"answered 200, then {args.clients} clients for {args.duration:g} s over "
+        f"{args.cold_mix:,} more (no call repeats a word). Warm: {args.warm_mix:,} distinct "
+        f"requests asked once, then cycled; medians of {args.repeat} runs alternating with "
+        "the bare endpoint (fixed reply of the median reply size). Words drawn from all "
+        "WordNet noun and verb lemmas (bench/semantic_mix.py, seed "
+        f"{args.seed}); limits 1, 3, 10, 40. The load generator, the servers and FerretDB "
+        "share the machine's cores.\n\n" + "\n\n".join(verdicts)
     )
     print(body)
     if not args.no_write:
         write_section(
             "semantic_e2e",
             "`/semantic/request` end to end over the WebSocket",
-            f"python -m bench.semantic_e2e --sizes {args.sizes} --repeat {args.repeat}",
+            f"python -m bench.semantic_e2e --sizes {args.sizes} --repeat {args.repeat} "
+            f"--duration {args.duration:g}",
             body,
         )
     return 0

@@ -36,9 +36,18 @@ class AnchorServer:
 
 @contextlib.contextmanager
 def anchor_server(
-    *, anchors: int = 6830, seed: int = 0, keep_data: bool = True, startup_timeout: float = 3600
+    *,
+    anchors: int = 6830,
+    seed: int = 0,
+    keep_data: bool = True,
+    startup_timeout: float = 3600,
+    warm_up: bool = True,
 ) -> Iterator[AnchorServer]:
-    """Run FerretDB and ``anchor-server run`` on free ports with a seeded grocery space."""
+    """Run FerretDB and ``anchor-server run`` on free ports with a seeded grocery space.
+
+    Yields once ``/health`` answers 200; ``warm_up`` also asks two semantic requests
+    first (``False`` for benchmarks of first use right after the server is healthy).
+    """
     data = var_dir() / "bench" / f"ferretdb-{anchors}-{seed}"
     if not keep_data and data.exists():
         shutil.rmtree(data)
@@ -79,9 +88,9 @@ def anchor_server(
         if not ready.wait(startup_timeout) or proc.poll() is not None:
             proc.kill()
             raise RuntimeError("anchor-server did not start:\n" + "".join(lines[-50:]))
-        # The semantic layer loads WordNet in the background after start: wait for it (a
-        # request needs it), so that the measurements do not include the load.
-        _warm_up(f"ws://127.0.0.1:{port}/")
+        _wait_healthy(f"http://127.0.0.1:{port}", startup_timeout)
+        if warm_up:
+            _warm_up(f"ws://127.0.0.1:{port}/")
         try:
             yield AnchorServer(
                 f"ws://127.0.0.1:{port}/", f"http://127.0.0.1:{port}", proc.pid, db.uri
@@ -93,6 +102,22 @@ def anchor_server(
             except subprocess.TimeoutExpired:
                 proc.kill()
                 proc.wait()
+
+
+def _wait_healthy(http: str, timeout: float) -> None:
+    """Poll ``/health`` until it answers 200 (the server says it is ready)."""
+    import time
+
+    import httpx
+
+    deadline = time.monotonic() + timeout
+    while True:
+        with contextlib.suppress(httpx.HTTPError):
+            if httpx.get(f"{http}/health", timeout=10).status_code == 200:
+                return
+        if time.monotonic() > deadline:
+            raise RuntimeError(f"{http}/health did not answer 200 within {timeout:g} s")
+        time.sleep(0.1)
 
 
 def _warm_up(url: str) -> None:
