@@ -95,6 +95,51 @@ class LemmaIndex:
         return self.entries.get(term, ())
 
 
+@dataclass(frozen=True, slots=True)
+class GlossHit:
+    """A present category whose own gloss (``distance`` 0) or a near hypernym's names a
+    verb; ``order`` is its place in the category's walk (distances, then gloss order)."""
+
+    row: int  # position of the category in ``present``
+    order: int
+    node: str
+    distance: int
+    role: Role
+
+
+@dataclass(frozen=True, slots=True)
+class GlossIndex:
+    """Verb -> the present categories whose gloss, or a hypernym's up to two levels up,
+    names it: built once per set of categories, so that a verb's gloss evidence is a
+    lookup instead of a walk over every category's hypernyms."""
+
+    entries: Mapping[str, tuple[GlossHit, ...]]
+
+    @classmethod
+    def build(
+        cls,
+        present: Sequence[CategoryRef],
+        records: Mapping[str, SynsetRecord],
+        too_general: frozenset[str],
+    ) -> GlossIndex:
+        out: dict[str, list[GlossHit]] = defaultdict(list)
+        for row, ref in enumerate(present):
+            record = records.get(ref.synset)
+            if record is None:
+                continue
+            order = 0
+            for node, d in record.distances().items():
+                if d > 2:
+                    continue
+                node_record = records.get(node) if d else record
+                if node_record is None or node in too_general:
+                    continue
+                for gloss in node_record.gloss_verbs:
+                    out[gloss.verb].append(GlossHit(row, order, node, d, gloss.role))
+                    order += 1
+        return cls({verb: tuple(hits) for verb, hits in out.items()})
+
+
 def _better(old: RankedCategory | None, new: RankedCategory) -> bool:
     return old is None or new.score > old.score + 1e-12
 
@@ -108,15 +153,19 @@ def verb_scores(
     edges: Iterable[Edge],
     config: RankConfig,
     closures: Closures | None = None,
+    glosses: GlossIndex | None = None,
 ) -> dict[str, RankedCategory]:
     """Best evidence per category that it affords the verb of ``entry`` (the first
     offered of equally strong ones).
 
-    ``closures`` are the distances of ``present`` (built here when not given).
+    ``closures`` are the distances of ``present`` and ``glosses`` its gloss verbs (both
+    built here when not given).
     """
     best: dict[str, RankedCategory] = {}
     verbs = dict(entry.verbs) or {entry.key: 1.0}
     closures = closures if closures is not None else closures_of(present, records)
+    if glosses is None:
+        glosses = GlossIndex.build(present, records, config.too_general)
 
     def offer(item: RankedCategory) -> None:
         if _better(best.get(item.category), item):
@@ -139,31 +188,25 @@ def verb_scores(
                         f"{ev.source} {ev.synset}",
                     )
                 )
-    for ref in present:
-        record = records.get(ref.synset)
-        if record is None:
-            continue
-        for node, d in record.distances().items():
-            if d > 2:
-                continue
-            node_record = records.get(node) if d else record
-            if node_record is None or node in config.too_general:
-                continue
-            for gloss in node_record.gloss_verbs:
-                weight = verbs.get(gloss.verb)
-                if weight is None:
-                    continue
-                base = GLOSS_SELF if d == 0 else GLOSS_HYPERNYM / d**0.5
-                offer(
-                    RankedCategory(
-                        ref.category,
-                        ref.synset,
-                        round(base * weight, 4),
-                        Relation.AFFORDS,
-                        gloss.role,
-                        f"wordnet:gloss {node}",
-                    )
-                )
+    # Gloss evidence, in each category's walk order (its hypernyms by distance, then the
+    # order of the verbs in each gloss).
+    hits = sorted(
+        ((hit, weight) for verb, weight in verbs.items() for hit in glosses.entries.get(verb, ())),
+        key=lambda pair: (pair[0].row, pair[0].order),
+    )
+    for hit, weight in hits:
+        ref = present[hit.row]
+        base = GLOSS_SELF if hit.distance == 0 else GLOSS_HYPERNYM / hit.distance**0.5
+        offer(
+            RankedCategory(
+                ref.category,
+                ref.synset,
+                round(base * weight, 4),
+                Relation.AFFORDS,
+                hit.role,
+                f"wordnet:gloss {hit.node}",
+            )
+        )
     for edge in edges:
         role = _REL_ROLE.get(edge.rel)
         if role is None:
@@ -214,9 +257,10 @@ def rank_verb(
     edges: Iterable[Edge],
     config: RankConfig | None = None,
     closures: Closures | None = None,
+    glosses: GlossIndex | None = None,
 ) -> Ranking:
-    """Rank the present categories by how well they afford the verb (``closures``: as
-    for :func:`verb_scores`)."""
+    """Rank the present categories by how well they afford the verb (``closures`` and
+    ``glosses``: as for :func:`verb_scores`)."""
     config = config or RankConfig()
     label = entry.key.replace("_", " ")
     edges = list(edges)
@@ -225,7 +269,14 @@ def rank_verb(
     if not present:
         return Ranking(AnswerType.NONE, reason="the anchor space is empty", senses=entry.senses)
     scores = verb_scores(
-        entry, present, records, lemmas=lemmas, edges=edges, config=config, closures=closures
+        entry,
+        present,
+        records,
+        lemmas=lemmas,
+        edges=edges,
+        config=config,
+        closures=closures,
+        glosses=glosses,
     )
     direct = [r for r in scores.values() if r.relation is Relation.AFFORDS]
     if direct:

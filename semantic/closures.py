@@ -52,6 +52,11 @@ class Closures(Protocol):
         ``node`` is not an ancestor of (or equal to) the category."""
         ...
 
+    def nearest(self, nodes: Sequence[str]) -> tuple[IntArray, IntArray]:
+        """Per category the smallest :meth:`depth_below` over ``nodes`` and the index of
+        the node giving it (the first of equal ones); both -1 where none is an ancestor."""
+        ...
+
 
 class CategoryClosures:
     """The hypernym closures of the categories present as one distance matrix."""
@@ -103,6 +108,24 @@ class CategoryClosures:
         values = self._matrix[:, col]
         return np.where(values < _FAR, values, UNCONNECTED).astype(np.int32)
 
+    def nearest(self, nodes: Sequence[str]) -> tuple[IntArray, IntArray]:
+        self.queries += len(nodes)
+        present = [
+            (k, col) for k, node in enumerate(nodes) if (col := self._columns.get(node)) is not None
+        ]
+        if not present:
+            missing = np.full(len(self), -1, dtype=np.int32)
+            return missing, missing.copy()
+        block = self._matrix[:, [col for _, col in present]]
+        local = block.argmin(axis=1)  # the first minimum: nodes keep their order
+        best = block[np.arange(len(self)), local]
+        found = best < _FAR
+        which = np.array([k for k, _ in present], dtype=np.int32)[local]
+        return (
+            np.where(found, best, UNCONNECTED).astype(np.int32),
+            np.where(found, which, -1).astype(np.int32),
+        )
+
 
 class ScalarClosures:
     """The same answers, one category at a time from the records' distance maps (the
@@ -133,6 +156,22 @@ class ScalarClosures:
             out.append(UNCONNECTED if d is None else d)
         return np.array(out, dtype=np.int32)
 
+    def nearest(self, nodes: Sequence[str]) -> tuple[IntArray, IntArray]:
+        # ranking._subsumed_by before issue 12: per category, the first node at the
+        # smallest distance.
+        depths, which = [], []
+        for record in self._rows:
+            dist = record.distances() if record is not None else {}
+            best_d, best_k = None, -1
+            for k, node in enumerate(nodes):
+                d = dist.get(node)
+                if d is not None and (best_d is None or d < best_d):
+                    best_d, best_k = d, k
+            depths.append(UNCONNECTED if best_d is None else best_d)
+            which.append(best_k)
+        self.queries += len(nodes)
+        return np.array(depths, dtype=np.int32), np.array(which, dtype=np.int32)
+
 
 def similarities(lengths: IntArray) -> FloatArray:
     """Eq. 6.1 ``1 / (len + 1)`` per category; 0.0 where unconnected."""
@@ -154,15 +193,4 @@ def closest(closures: Closures, senses: Sequence[SynsetRecord]) -> tuple[FloatAr
 def nearest_ancestor(closures: Closures, nodes: Sequence[str]) -> tuple[IntArray, IntArray]:
     """Per category the smallest hypernym distance up to any of ``nodes`` and which node
     (the first of equal ones; -1 where none is an ancestor)."""
-    n = len(closures.has_record)
-    if not nodes:
-        return np.full(n, UNCONNECTED, dtype=np.int32), np.full(n, -1, dtype=np.int32)
-    depths = np.stack([closures.depth_below(node) for node in nodes])
-    masked = np.where(depths >= 0, depths, _FAR)
-    which = masked.argmin(axis=0).astype(np.int32)
-    best = masked.min(axis=0)
-    found = best < _FAR
-    return (
-        np.where(found, best, UNCONNECTED).astype(np.int32),
-        np.where(found, which, -1).astype(np.int32),
-    )
+    return closures.nearest(nodes)

@@ -36,7 +36,14 @@ from anchoring.model import Anchor
 from anchoring.store import AnchorStore
 from anchoring.store.batch import AnchorChange, WriteBatch
 from anchoring.store.index import AnchorQuery
-from semantic.affordance import LemmaIndex, combine, noun_verbs, rank_verb, verb_scores
+from semantic.affordance import (
+    GlossIndex,
+    LemmaIndex,
+    combine,
+    noun_verbs,
+    rank_verb,
+    verb_scores,
+)
 from semantic.anchors import AnchorView, PresentCategories
 from semantic.answers import (
     AffordanceResult,
@@ -171,6 +178,7 @@ class SemanticLayer:
         self._rankings: OrderedDict[tuple[str | None, str | None], _Cached] = OrderedDict()
         self._lemma_index: tuple[int, LemmaIndex] | None = None
         self._closure_matrix: tuple[int, CategoryClosures] | None = None
+        self._gloss_index: tuple[int, GlossIndex] | None = None
         self._closure_queries = 0  # of matrices replaced since
         self._closure_builds = 0
         self._ensured_version = -1
@@ -296,6 +304,7 @@ class SemanticLayer:
         present = await self._present()
         self._closures(present)
         self._lemmas(present)
+        self._glosses(present)
         for ref in present.refs:
             self.view.recent(ref.category, self.view.depth)
 
@@ -475,6 +484,13 @@ class SemanticLayer:
             self._lemma_index = (present.version, index)
         return self._lemma_index[1]
 
+    def _glosses(self, present: PresentCategories) -> GlossIndex:
+        ontology, _ = self._require()
+        if self._gloss_index is None or self._gloss_index[0] != present.version:
+            index = GlossIndex.build(present.refs, ontology.records, self.config.rank.too_general)
+            self._gloss_index = (present.version, index)
+        return self._gloss_index[1]
+
     def _closures(self, present: PresentCategories) -> CategoryClosures:
         """The categories' hypernym closures as one matrix, once per set of categories."""
         ontology, _ = self._require()
@@ -578,6 +594,7 @@ class SemanticLayer:
             edges=edges,
             config=self.config.rank,
             closures=closures,
+            glosses=self._glosses(present),
         )
         if noun_ranking is None:
             return verb_ranking
@@ -589,6 +606,7 @@ class SemanticLayer:
             edges=edges,
             config=self.config.rank,
             closures=closures,
+            glosses=self._glosses(present),
         )
         return combine(
             noun_ranking,
@@ -895,6 +913,7 @@ class SemanticLayer:
                 edges=edges,
                 config=self.config.rank,
                 closures=self._closures(present),
+                glosses=self._glosses(present),
             )
             objects = [
                 AffordedObject(
