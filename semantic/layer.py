@@ -29,13 +29,14 @@ from collections.abc import Sequence
 from dataclasses import dataclass, field, fields
 from enum import StrEnum
 from pathlib import Path
-from typing import Any, Final
+from typing import Any
 
 from anchoring.errors import AnchoringError
 from anchoring.model import Anchor
 from anchoring.store import AnchorStore
 from anchoring.store.batch import AnchorChange, WriteBatch
 from anchoring.store.index import AnchorQuery
+from semantic import relations
 from semantic.affordance import (
     GlossIndex,
     LemmaIndex,
@@ -62,19 +63,16 @@ from semantic.closures import CategoryClosures
 from semantic.conceptnet.cache import ConceptNetCache
 from semantic.conceptnet.client import DEFAULT_URL, ConceptNetClient
 from semantic.conceptnet.model import Edge, Rel
-from semantic.concepts import Concept, SynsetRecord
+from semantic.concepts import Concept
 from semantic.errors import InvalidRequest, LexiconError, WordNetUnavailableError
 from semantic.lexicon import Lexicon
 from semantic.ontology import Ontology
 from semantic.ranking import AnswerType, RankConfig, Ranking, closures_of, rank_noun
 from semantic.resolve import SearchLimits, WordEntry
-from semantic.similarity import Depths, lowest_common_ancestors, path_length, path_similarity
-from semantic.text import Rejection, WordForm, clean_word, looks_like_synset
+from semantic.text import Rejection, WordForm, clean_word
 from semantic.wordnet import WordNet
 
 log = logging.getLogger(__name__)
-
-MAX_WORDS: Final = 16
 
 
 @dataclass(frozen=True, slots=True)
@@ -747,28 +745,6 @@ class SemanticLayer:
 
     # -- /semantic/similarity, /semantic/ancestor ---------------------------------------------
 
-    async def _senses_of(self, value: object, field_name: str) -> tuple[list[SynsetRecord], str]:
-        """Senses of a word or synset name (noun senses, then verb senses); a reason if none."""
-        ontology, _ = self._require()
-        if isinstance(value, str) and looks_like_synset(value.strip()):
-            name = value.strip()
-            try:
-                await ontology.ensure([name])
-            except KeyError:
-                return [], f"{field_name}: {name!r} is not a WordNet 3.0 synset"
-            record = ontology.record(name)
-            return ([record] if record is not None else []), ""
-        cleaned = clean_word(value, field=field_name)
-        if isinstance(cleaned, Rejection):
-            return [], cleaned.reason
-        senses: list[SynsetRecord] = []
-        for pos in ("n", "v"):
-            entry = await ontology.word(cleaned.key, pos)
-            senses.extend(r for s in entry.senses if (r := ontology.record(s)) is not None)
-        if senses:
-            return senses, ""
-        return [], f"{field_name}: unknown word {cleaned.text!r} (not in WordNet 3.0)"
-
     async def similarity(self, a: object, b: object) -> SimilarityResult:
         """Eq. 6.1 between the closest senses of ``a`` and ``b`` (words or synset names).
 
@@ -777,45 +753,7 @@ class SemanticLayer:
             WordNetUnavailableError: a Search was needed and there is no WordNet.
         """
         ontology, _ = self._require()
-        left, why_a = await self._senses_of(a, "a")
-        right, why_b = await self._senses_of(b, "b")
-        shown_a = a if isinstance(a, str) else repr(a)
-        shown_b = b if isinstance(b, str) else repr(b)
-        if not left or not right:
-            reason = "; ".join(x for x in (why_a, why_b) if x)
-            return SimilarityResult(shown_a, shown_b, 0.0, None, None, None, None, reason)
-        best = None
-        for x in left:
-            for y in right:
-                length = path_length(x, y)
-                if length is None:
-                    continue
-                if best is None or length < best[2]:
-                    best = (x, y, length)
-        if best is None:
-            return SimilarityResult(
-                shown_a,
-                shown_b,
-                0.0,
-                None,
-                Concept.of(left[0]),
-                Concept.of(right[0]),
-                None,
-                "the words are of different parts of speech: no is-a path joins them",
-            )
-        x, y, length = best
-        lcas = lowest_common_ancestors([x, y], Depths(ontology.records))
-        await ontology.ensure(lcas[:1], ancestors=False)
-        lcs = ontology.record(lcas[0]) if lcas else None
-        return SimilarityResult(
-            shown_a,
-            shown_b,
-            round(path_similarity(x, y), 6),
-            length,
-            Concept.of(x),
-            Concept.of(y),
-            Concept.of(lcs) if lcs is not None else None,
-        )
+        return await relations.similarity(ontology, a, b)
 
     async def ancestor(self, words: object) -> AncestorResult:
         """The lowest common ancestor of words or synset names (the senses that share the
@@ -826,61 +764,7 @@ class SemanticLayer:
             WordNetUnavailableError: a Search was needed and there is no WordNet.
         """
         ontology, _ = self._require()
-        if isinstance(words, str):
-            words = [words]
-        if not isinstance(words, list | tuple):
-            raise InvalidRequest(f"words must be a list of strings, got {type(words).__name__}")
-        shown = tuple(w if isinstance(w, str) else repr(w) for w in words)
-        if not words:
-            return AncestorResult(shown, None, (), None, "give at least one word")
-        if len(words) > MAX_WORDS:
-            return AncestorResult(shown, None, (), None, f"at most {MAX_WORDS} words")
-        sense_lists = []
-        for i, word in enumerate(words):
-            senses, why = await self._senses_of(word, f"words[{i}]")
-            if not senses:
-                return AncestorResult(shown, None, (), None, why)
-            nouns = [x for x in senses if x.pos == "n"]
-            sense_lists.append((nouns or senses)[:4])
-        depth_of = Depths(ontology.records)
-
-        def closeness(chosen: list[SynsetRecord]) -> tuple[int, int, str] | None:
-            lcas = lowest_common_ancestors(chosen, depth_of)
-            if not lcas:
-                return None
-            dist = [c.distances()[lcas[0]] for c in chosen]
-            return (max(dist), sum(dist), lcas[0])
-
-        best: tuple[tuple[int, int, str], list[SynsetRecord]] | None = None
-        for first in sense_lists[0]:
-            chosen = [first]
-            for options in sense_lists[1:]:
-                scored = [
-                    (k, i, o) for i, o in enumerate(options) if (k := closeness([*chosen, o]))
-                ]
-                if not scored:
-                    break
-                scored.sort(key=lambda t: (t[0][0], t[0][1], t[1]))
-                chosen.append(scored[0][2])
-            if len(chosen) != len(sense_lists):
-                continue
-            key = closeness(chosen)
-            if key is not None and (best is None or key[:2] < best[0][:2]):
-                best = (key, chosen)
-        if best is None:
-            return AncestorResult(
-                shown, None, (), None, "no common ancestor (different parts of speech)"
-            )
-        (_, _, name), chosen = best
-        depth = depth_of.get(name)
-        await ontology.ensure([name], ancestors=False)
-        record = ontology.record(name)
-        return AncestorResult(
-            shown,
-            Concept.of(record) if record is not None else None,
-            tuple(Concept.of(c) for c in chosen),
-            depth,
-        )
+        return await relations.ancestor(ontology, words)
 
     # -- /semantic/affordances ------------------------------------------------------------------
 
