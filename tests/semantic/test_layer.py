@@ -4,14 +4,15 @@ from __future__ import annotations
 
 import asyncio
 import time
+from pathlib import Path
 
 import pytest
 
 from anchoring.model import Anchor
 from anchoring.sim.grocery import generate_anchors
 from anchoring.store.index import AnchorQuery
-from semantic.errors import InvalidRequest
-from semantic.layer import SemanticConfig
+from semantic.errors import InvalidRequest, WordNetUnavailableError
+from semantic.layer import SemanticConfig, SemanticState
 from semantic.lexicon import Lexicon
 from semantic.ranking import AnswerType
 from semantic.text import WordForm, clean_word
@@ -157,6 +158,20 @@ async def test_answers_equal_those_of_the_nltk_path(
             assert (layer.ontology.searches > 0) is not use_lexicon
     for args, new, old in zip(calls, answers[0], answers[1], strict=True):
         assert new == old, args
+
+
+async def test_without_a_corpus_the_layer_says_it_is_degraded(
+    mongo_uri: str, database_name: str, tmp_path: Path, small_space: list[Anchor]
+) -> None:
+    config = SemanticConfig(lexicon_dir=tmp_path / "lexicon", preload_wordnet=False)
+    empty = WordNet(str(tmp_path))  # a folder without WordNet in it
+    async with open_layer(
+        mongo_uri, database_name, wordnet=empty, config=config, annotate=False
+    ) as (_, layer):
+        assert layer.state is SemanticState.DEGRADED
+        assert layer.lexicon is None
+        with pytest.raises(WordNetUnavailableError):
+            await layer.request(noun="gazpacho")
 
 
 async def test_after_a_restart_the_stored_ontology_answers_without_wordnet(

@@ -144,3 +144,18 @@ def test_other_services_and_rest(
     ranks = dict(zip(muffin["lemmas"], muffin["lemma_ranks"], strict=True))
     assert ranks["muffin"] == 1
     assert ranks["gem"] == 4  # "gem" means a muffin only in a rare sense
+
+
+def test_the_server_is_healthy_only_with_the_semantic_layer_ready(
+    start_server: Callable[..., RunningServer], ros: Callable[[RunningServer], roslibpy.Ros]
+) -> None:
+    # The first thing asked once uvicorn serves: the lexicon is loaded by then.
+    server = start_server(ANCHOR_SEED_ANCHORS="200")
+    health = httpx.get(f"{server.http}/health", timeout=10)
+    assert health.status_code == 200
+    assert health.json()["semantic"] == "ready"
+    assert "semantic layer ready" in server.log_text()
+    # A word no one asked before is answered like any other.
+    answer = request(ros(server), {"noun": "gazpacho", "limit": 3})
+    assert answer["answer_type"] in {"ancestor", "subsumed", "similar", "exact"}
+    assert answer["candidates"]
