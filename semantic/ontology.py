@@ -371,8 +371,9 @@ class Ontology:
         """Raises: OntologyStoreError when a chunk fails (it stays pending)."""
         assert self.db is not None
         # Records first: a word document is written only once the records it names are.
-        # Everything pending is new (it was absent when looked up), so it is inserted:
-        # FerretDB inserts fast, while an upsert of a new _id scans the collection. A
+        # What was looked up and absent is new, so it is inserted: FerretDB inserts fast,
+        # while an upsert of a new _id scans the collection. Records taken from the lexicon
+        # were not looked up: one $in query per chunk tells which are stored already. A
         # duplicate key means another process wrote the same WordNet-derived document.
         for collection, pending in (
             (ONTOLOGY, self._pending_records),
