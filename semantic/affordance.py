@@ -20,6 +20,9 @@ from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Final
 
+import numpy as np
+
+from semantic.closures import Closures, similarities
 from semantic.conceptnet.model import Edge, Rel, action_head
 from semantic.concepts import Role, SynsetRecord
 from semantic.ranking import (
@@ -31,9 +34,9 @@ from semantic.ranking import (
     Relation,
     _finish,
     _sorted,
+    closures_of,
 )
 from semantic.resolve import WordEntry
-from semantic.similarity import path_similarity
 
 GLOSS_SELF: Final = 0.7
 GLOSS_HYPERNYM: Final = 0.5
@@ -92,6 +95,51 @@ class LemmaIndex:
         return self.entries.get(term, ())
 
 
+@dataclass(frozen=True, slots=True)
+class GlossHit:
+    """A present category whose own gloss (``distance`` 0) or a near hypernym's names a
+    verb; ``order`` is its place in the category's walk (distances, then gloss order)."""
+
+    row: int  # position of the category in ``present``
+    order: int
+    node: str
+    distance: int
+    role: Role
+
+
+@dataclass(frozen=True, slots=True)
+class GlossIndex:
+    """Verb -> the present categories whose gloss, or a hypernym's up to two levels up,
+    names it: built once per set of categories, so that a verb's gloss evidence is a
+    lookup instead of a walk over every category's hypernyms."""
+
+    entries: Mapping[str, tuple[GlossHit, ...]]
+
+    @classmethod
+    def build(
+        cls,
+        present: Sequence[CategoryRef],
+        records: Mapping[str, SynsetRecord],
+        too_general: frozenset[str],
+    ) -> GlossIndex:
+        out: dict[str, list[GlossHit]] = defaultdict(list)
+        for row, ref in enumerate(present):
+            record = records.get(ref.synset)
+            if record is None:
+                continue
+            order = 0
+            for node, d in record.distances().items():
+                if d > 2:
+                    continue
+                node_record = records.get(node) if d else record
+                if node_record is None or node in too_general:
+                    continue
+                for gloss in node_record.gloss_verbs:
+                    out[gloss.verb].append(GlossHit(row, order, node, d, gloss.role))
+                    order += 1
+        return cls({verb: tuple(hits) for verb, hits in out.items()})
+
+
 def _better(old: RankedCategory | None, new: RankedCategory) -> bool:
     return old is None or new.score > old.score + 1e-12
 
@@ -104,22 +152,32 @@ def verb_scores(
     lemmas: LemmaIndex,
     edges: Iterable[Edge],
     config: RankConfig,
+    closures: Closures | None = None,
+    glosses: GlossIndex | None = None,
 ) -> dict[str, RankedCategory]:
-    """Best evidence per category that it affords the verb of ``entry``."""
+    """Best evidence per category that it affords the verb of ``entry`` (the first
+    offered of equally strong ones).
+
+    ``closures`` are the distances of ``present`` and ``glosses`` its gloss verbs (both
+    built here when not given).
+    """
     best: dict[str, RankedCategory] = {}
     verbs = dict(entry.verbs) or {entry.key: 1.0}
+    closures = closures if closures is not None else closures_of(present, records)
+    if glosses is None:
+        glosses = GlossIndex.build(present, records, config.too_general)
 
     def offer(item: RankedCategory) -> None:
         if _better(best.get(item.category), item):
             best[item.category] = item
 
-    for ref in present:
-        record = records.get(ref.synset)
-        if record is None:
-            continue
-        dist = record.distances()
-        for ev in entry.affords:
-            if ev.synset in dist:
+    # Per category, evidence is offered in the order: linked synsets, then glosses. Offers
+    # to different categories never compete, so each kind may go over all categories.
+    below = [closures.depth_below(ev.synset) >= 0 for ev in entry.affords]
+    for i in np.flatnonzero(np.any(below, axis=0)).tolist() if below else ():
+        ref = present[i]
+        for ev, under in zip(entry.affords, below, strict=True):
+            if under[i]:
                 offer(
                     RankedCategory(
                         ref.category,
@@ -130,27 +188,25 @@ def verb_scores(
                         f"{ev.source} {ev.synset}",
                     )
                 )
-        for node, d in dist.items():
-            if d > 2:
-                continue
-            node_record = records.get(node) if d else record
-            if node_record is None or node in config.too_general:
-                continue
-            for gloss in node_record.gloss_verbs:
-                weight = verbs.get(gloss.verb)
-                if weight is None:
-                    continue
-                base = GLOSS_SELF if d == 0 else GLOSS_HYPERNYM / d**0.5
-                offer(
-                    RankedCategory(
-                        ref.category,
-                        ref.synset,
-                        round(base * weight, 4),
-                        Relation.AFFORDS,
-                        gloss.role,
-                        f"wordnet:gloss {node}",
-                    )
-                )
+    # Gloss evidence, in each category's walk order (its hypernyms by distance, then the
+    # order of the verbs in each gloss).
+    hits = sorted(
+        ((hit, weight) for verb, weight in verbs.items() for hit in glosses.entries.get(verb, ())),
+        key=lambda pair: (pair[0].row, pair[0].order),
+    )
+    for hit, weight in hits:
+        ref = present[hit.row]
+        base = GLOSS_SELF if hit.distance == 0 else GLOSS_HYPERNYM / hit.distance**0.5
+        offer(
+            RankedCategory(
+                ref.category,
+                ref.synset,
+                round(base * weight, 4),
+                Relation.AFFORDS,
+                hit.role,
+                f"wordnet:gloss {hit.node}",
+            )
+        )
     for edge in edges:
         role = _REL_ROLE.get(edge.rel)
         if role is None:
@@ -169,14 +225,14 @@ def verb_scores(
             )
     # Similarity to a linked synset only where nothing direct was found for a category.
     linked = [(records[e.synset], e) for e in entry.affords if e.synset in records]
-    for ref in present:
+    sims = [similarities(closures.lengths(target)) for target, _ in linked]
+    near = np.any([v >= config.similar_floor for v in sims], axis=0) if sims else ()
+    for i in np.flatnonzero(near & closures.has_record).tolist() if sims else ():
+        ref = present[i]
         if ref.category in best:
             continue
-        record = records.get(ref.synset)
-        if record is None:
-            continue
-        for target, ev in linked:
-            sim = path_similarity(target, record)
+        for (_, ev), sim_row in zip(linked, sims, strict=True):
+            sim = float(sim_row[i])
             if sim < config.similar_floor:
                 continue
             offer(
@@ -200,8 +256,11 @@ def rank_verb(
     lemmas: LemmaIndex,
     edges: Iterable[Edge],
     config: RankConfig | None = None,
+    closures: Closures | None = None,
+    glosses: GlossIndex | None = None,
 ) -> Ranking:
-    """Rank the present categories by how well they afford the verb."""
+    """Rank the present categories by how well they afford the verb (``closures`` and
+    ``glosses``: as for :func:`verb_scores`)."""
     config = config or RankConfig()
     label = entry.key.replace("_", " ")
     edges = list(edges)
@@ -209,7 +268,16 @@ def rank_verb(
         return Ranking(AnswerType.NONE, reason=f"unknown verb {label!r} (not in WordNet 3.0)")
     if not present:
         return Ranking(AnswerType.NONE, reason="the anchor space is empty", senses=entry.senses)
-    scores = verb_scores(entry, present, records, lemmas=lemmas, edges=edges, config=config)
+    scores = verb_scores(
+        entry,
+        present,
+        records,
+        lemmas=lemmas,
+        edges=edges,
+        config=config,
+        closures=closures,
+        glosses=glosses,
+    )
     direct = [r for r in scores.values() if r.relation is Relation.AFFORDS]
     if direct:
         # Objects of the action before instruments at equal evidence: "something to eat"
