@@ -231,22 +231,33 @@ def _json_type(value: object) -> str:
 # -- field readers ------------------------------------------------------------------------
 
 
+# An integer id is echoed in the replies: it must fit the JSON encoder (orjson: a signed or
+# unsigned 64-bit integer). Found by tests/server/test_fuzz_ws.py: a 2**70 id made the
+# error reply itself unencodable.
+_ID_MIN: Final = -(2**63)
+_ID_MAX: Final = 2**64 - 1
+
+
+def _valid_id(mid: object) -> bool:
+    return type(mid) is str or (type(mid) is int and _ID_MIN <= mid <= _ID_MAX)
+
+
 def read_id(message: Mapping[str, Any], op: str) -> MessageId:
-    """Return the message's ``id`` (string or integer) or ``None``.
+    """Return the message's ``id`` (a string or a 64-bit integer) or ``None``.
 
     Raises:
-        FieldTypeError: ``id`` is of another type.
+        FieldTypeError: ``id`` is of another type, or an integer beyond 64 bits.
     """
     mid = message.get("id")
-    if mid is None or type(mid) is str or type(mid) is int:
+    if mid is None or _valid_id(mid):
         return mid
-    raise FieldTypeError(op, "id", "a string or an integer")
+    raise FieldTypeError(op, "id", "a string or a 64-bit integer")
 
 
 def safe_id(message: Mapping[str, Any]) -> MessageId:
     """The ``id`` of a message if it has a valid one, else ``None`` (never raises)."""
     mid = message.get("id")
-    return mid if type(mid) is str or type(mid) is int else None
+    return mid if _valid_id(mid) else None
 
 
 def _req_str(message: Mapping[str, Any], op: str, field: str) -> str:
@@ -339,8 +350,8 @@ def parse_call_service(message: Mapping[str, Any]) -> CallService:
     op = Op.CALL_SERVICE
     get = message.get
     mid = get("id")
-    if mid is not None and type(mid) is not str and type(mid) is not int:
-        raise FieldTypeError(op, "id", "a string or an integer")
+    if mid is not None and type(mid) is not str and not _valid_id(mid):
+        raise FieldTypeError(op, "id", "a string or a 64-bit integer")
     service = get("service")
     if type(service) is not str:
         raise FieldTypeError(op, "service", "a string")
@@ -647,7 +658,7 @@ def parse_fragment(message: Mapping[str, Any]) -> Fragment:
     op = Op.FRAGMENT
     mid = read_id(message, op)
     if mid is None:
-        raise FieldTypeError(op, "id", "a string or an integer")
+        raise FieldTypeError(op, "id", "a string or a 64-bit integer")
     data = _req_str(message, op, "data")
     num = _opt_int(message, op, "num")
     if num is None:

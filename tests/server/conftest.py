@@ -141,7 +141,17 @@ BAD_INPUT_CASES: list[BadInputCase] = [
     case(
         "call_service id is an object",
         j({"op": "call_service", "id": {"a": 1}, "service": "/test/echo"}),
-        failed(None, "/test/echo", "call_service: field 'id' must be a string or an integer"),
+        failed(None, "/test/echo", "call_service: field 'id' must be a string or a 64-bit integer"),
+    ),
+    case(
+        "call_service id beyond 64 bits (found by the fuzz test)",
+        '{"op": "call_service", "id": 1180591620717411303424, "service": "/rosapi/service_type",'
+        ' "args": {"service": 5}}',
+        failed(
+            None,
+            "/rosapi/service_type",
+            "call_service: field 'id' must be a string or a 64-bit integer",
+        ),
     ),
     case(
         "call_service timeout is text",
