@@ -148,8 +148,9 @@ def measure(args: argparse.Namespace) -> tuple[list[Row], dict[str, Any]]:
                     with writer or contextlib.nullcontext():
                         result = _load(url, pid, c, args.duration, request=request)
                     rate = None if writer is None else writer.writes / (time.monotonic() - began)
-                    if writer is not None and writer.errors:
-                        raise RuntimeError(f"{writer.errors} writes failed during the run")
+                    if writer is not None:
+                        # Reported, not fatal: a slow commit is part of what is measured.
+                        facts["write_errors"] = facts.get("write_errors", 0) + writer.errors
                     runs.setdefault((label, c), []).append((result, rate))
     for c in clients:
         for label in ("bare", "find", "writes"):
@@ -214,7 +215,8 @@ def render(rows: list[Row], facts: dict[str, Any], args: argparse.Namespace) -> 
         f"alternating runs of {args.duration:g} s after a 1 s warm-up, each starting "
         "elsewhere in the pool. The writer creates anchors of random catalogue classes, "
         "colours and places over REST (each a commit to FerretDB, an index update and a "
-        "change message). Load generator, FerretDB and servers share the 2 cores.\n\n"
+        f"change message); {facts.get('write_errors', 0)} of its writes failed (error or no "
+        "reply within 10 s). Load generator, FerretDB and servers share the 2 cores.\n\n"
         + "\n\n".join(verdicts)
     )
     return body
