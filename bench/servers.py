@@ -88,7 +88,7 @@ def anchor_server(
         if not ready.wait(startup_timeout) or proc.poll() is not None:
             proc.kill()
             raise RuntimeError("anchor-server did not start:\n" + "".join(lines[-50:]))
-        _wait_healthy(f"http://127.0.0.1:{port}", startup_timeout)
+        _wait_healthy(f"http://127.0.0.1:{port}", proc, lines, startup_timeout)
         if warm_up:
             _warm_up(f"ws://127.0.0.1:{port}/")
         try:
@@ -104,8 +104,12 @@ def anchor_server(
                 proc.wait()
 
 
-def _wait_healthy(http: str, timeout: float) -> None:
-    """Poll ``/health`` until it answers 200 (the server says it is ready)."""
+def _wait_healthy(http: str, proc: subprocess.Popen[str], lines: list[str], timeout: float) -> None:
+    """Poll ``/health`` until it answers 200 (the server says it is ready).
+
+    Raises:
+        RuntimeError: the server exited, or did not become healthy within ``timeout``.
+    """
     import time
 
     import httpx
@@ -115,6 +119,8 @@ def _wait_healthy(http: str, timeout: float) -> None:
         with contextlib.suppress(httpx.HTTPError):
             if httpx.get(f"{http}/health", timeout=10).status_code == 200:
                 return
+        if proc.poll() is not None:
+            raise RuntimeError("anchor-server exited:\n" + "".join(lines[-50:]))
         if time.monotonic() > deadline:
             raise RuntimeError(f"{http}/health did not answer 200 within {timeout:g} s")
         time.sleep(0.1)
