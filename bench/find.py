@@ -126,6 +126,12 @@ def measure(args: argparse.Namespace) -> tuple[list[Row], dict[str, Any]]:
             server.url, server.pid, 10, args.first_use, request=first_use_request, warmup=0.0
         )
         facts["first_use_calls_per_client"] = first.calls / 10
+        # The first commits after a start wait on the database (at 1M anchors 28-30 s each,
+        # FerretDB busy after the load; then 0.1 s): one write, waited for, before the runs.
+        began = time.monotonic()
+        with httpx.Client(base_url=server.http, timeout=300) as client:
+            client.post("/anchors", json=new_anchor_body(random.Random(1))).raise_for_status()
+        facts["first_write_s"] = time.monotonic() - began
         reply_size = _reply_size(server.url)
         facts["reply_size"] = reply_size
         with start_server("bare", reply_size=reply_size) as bare:
@@ -216,8 +222,9 @@ def render(rows: list[Row], facts: dict[str, Any], args: argparse.Namespace) -> 
         "elsewhere in the pool. The writer creates anchors of random catalogue classes, "
         "colours and places over REST (each a commit to FerretDB, an index update and a "
         f"change message); {facts.get('write_errors', 0)} of its writes failed (error or no "
-        "reply within 10 s). Load generator, FerretDB and servers share the 2 cores.\n\n"
-        + "\n\n".join(verdicts)
+        "reply within 10 s). One write is made before the warm runs (after first use) and "
+        f"waited for: it took {facts['first_write_s']:.1f} s. Load generator, FerretDB and "
+        "servers share the 2 cores.\n\n" + "\n\n".join(verdicts)
     )
     return body
 
