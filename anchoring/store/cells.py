@@ -2,8 +2,8 @@
 
 A cell holds the anchors that agree on every indexed field (class, synset, colour, size,
 location, room, state and the hypernym path), in find order. A grocery space of 100k
-anchors has about 1,300 cells, one of 1M about 3,000: far fewer than anchors, and their
-number does not grow with the anchors. Every conjunctive query over the indexed fields
+anchors has about 1,300 cells, one of 1M about 1,500: far fewer than anchors, and their
+number hardly grows with the anchors. Every conjunctive query over the indexed fields
 matches a union of whole cells, so
 
 * ``total`` of a query is the sum of the sizes of its cells,
